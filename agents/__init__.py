@@ -1,0 +1,1 @@
+"""Hierarchical agents, options and baselines (issue 6)."""

@@ -1,0 +1,3 @@
+from hilp.cli import main
+
+raise SystemExit(main())

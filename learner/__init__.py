@@ -1,0 +1,1 @@
+"""Torch ∂ILP: learns rule files from transition logs (issue 4)."""

@@ -1,0 +1,1 @@
+"""Rule files, clingo grounding, simulation and refinement. No torch, no gymnasium."""

@@ -1,0 +1,90 @@
+"""The one place where hilp calls clingo's solving API (``clingo.Control``) and reads its symbols.
+
+Parsing rule files with ``clingo.ast`` lives in :mod:`hilp.logic.parse`; everything that grounds
+and solves goes through :func:`solve`. Symbols are copied out of the model inside the callback.
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Iterable, Sequence
+
+import clingo
+
+from .errors import InputError, Where
+from .terms import Atom, Const, Term
+
+log = logging.getLogger(__name__)
+
+
+def symbol_to_atom(sym: clingo.Symbol) -> Atom:
+    """A function symbol as a hilp atom (a model's atom, a parsed log atom)."""
+    return Atom(sym.name, tuple(symbol_to_term(a) for a in sym.arguments))
+
+
+def symbol_to_term(sym: clingo.Symbol) -> Term:
+    """A clingo symbol in argument position: a zero-arity name is a :class:`Const`."""
+    t = sym.type
+    if t == clingo.SymbolType.Number:
+        return Const(sym.number)
+    if t == clingo.SymbolType.String:
+        return Const(sym.string, string=True)
+    if t == clingo.SymbolType.Function and not sym.negative:
+        if not sym.arguments and sym.name:
+            return Const(sym.name)
+        return symbol_to_atom(sym)
+    raise ValueError(f"unsupported clingo symbol {sym}")  # #inf / #sup never occur in our programs
+
+
+def parse_atom(text: str, where: Where | str = "<input>") -> Atom:
+    """A ground atom from any spelling clingo's term parser accepts (``lock(1, 2, red)``)."""
+    messages: list[str] = []
+    try:
+        sym = clingo.parse_term(text.strip(), logger=lambda _code, msg: messages.append(msg))
+    except (RuntimeError, TypeError):
+        detail = messages[0].split("error:", 1)[-1].strip() if messages else "cannot parse"
+        raise InputError(where, f"not a ground atom: {text!r} ({detail})") from None
+    if sym.type != clingo.SymbolType.Function or not sym.name or sym.negative:
+        raise InputError(where, f"not an atom: {text!r}")
+    return symbol_to_atom(sym)
+
+
+class _Logger:
+    """Collects clingo's warnings and errors so that they can be reported with our file names."""
+
+    def __init__(self) -> None:
+        self.errors: list[str] = []
+
+    def __call__(self, code: clingo.MessageCode, message: str) -> None:
+        if "error" in message:
+            self.errors.append(message.strip())
+        else:
+            log.debug("clingo: %s", message.strip())
+
+
+def solve(sources: Sequence[tuple[str, str]], parts: Iterable[str], *, origin: str = "<program>") -> list[clingo.Symbol]:
+    """Ground ``parts`` of the program made of ``sources`` (``(part, text)`` pairs), return the model.
+
+    The programs hilp grounds are stratified, so there is exactly one answer set; an unsatisfiable
+    program (a user's constraint) yields ``[]``.
+    """
+    logger = _Logger()
+    ctl = clingo.Control(["--warn=none"], logger=logger, message_limit=5)
+    try:
+        for part, text in sources:
+            ctl.add(part, [], text)
+        ctl.ground([(p, []) for p in parts])
+    except RuntimeError:
+        raise InputError(origin, "; ".join(logger.errors) or "clingo could not ground the program") from None
+    symbols: list[clingo.Symbol] = []
+
+    def on_model(model: clingo.Model) -> None:
+        symbols.extend(model.symbols(atoms=True))
+
+    ctl.solve(on_model=on_model)
+    return symbols
+
+
+def solve_atoms(sources: Sequence[tuple[str, str]], parts: Iterable[str], *, origin: str = "<program>") -> list[Atom]:
+    """:func:`solve`, with the model's atoms as hilp values."""
+    return [symbol_to_atom(s) for s in solve(sources, parts, origin=origin)]

@@ -1,0 +1,62 @@
+"""Every ASP program hilp generates comes from here, rendered from hilp values (never string pieces).
+
+- :func:`facts` — a set of ground atoms as facts.
+- :func:`tagged` — a program rewritten to run many worlds at once: each atom ``a`` of world ``W``
+  becomes ``T(W,a)``, so one grounding answers every world (batched simulation, the learner's
+  grounding).
+"""
+
+from __future__ import annotations
+
+from typing import Iterable, Sequence
+
+from .terms import Atom, Clause, Comparison, Const, Literal, Var, variables_of
+
+WORLD = "world"  # world(W): W is a world (query, example) of a tagged program
+
+
+def facts(atoms: Iterable[Atom]) -> str:
+    return "".join(f"{a}.\n" for a in atoms)
+
+
+def fresh_var(clauses: Sequence[Clause], base: str = "W") -> Var:
+    """A variable name that occurs in none of ``clauses``."""
+    used = {v.name for c in clauses for v in variables_of(c)}
+    name = base
+    while name in used:
+        name += "_"
+    return Var(name)
+
+
+def tag_atom(tag: str, world, a: Atom) -> Atom:
+    w = world if isinstance(world, (Var, Const)) else Const(world)
+    return Atom(tag, (w, a))
+
+
+def tagged_facts(tag: str, world: int, atoms: Iterable[Atom]) -> str:
+    w = Const(world)
+    return "".join(f"{tag}({w},{a}).\n" for a in atoms) + f"{WORLD}({w}).\n"
+
+
+def tagged_clause(c: Clause, tag: str, head_tag: str, w: Var) -> Clause:
+    """``h :- b1, not b2, X != Y.`` as ``head_tag(W,h) :- world(W), tag(W,b1), not tag(W,b2), X != Y.``"""
+    body: list = [Literal(Atom(WORLD, (w,)))]
+    for item in c.body:
+        if isinstance(item, Literal):
+            body.append(Literal(tag_atom(tag, w, item.atom), item.positive))
+        elif isinstance(item, Comparison):
+            body.append(item)
+        else:  # pragma: no cover - Clause bodies hold only these two kinds
+            raise TypeError(type(item).__name__)
+    return Clause(tag_atom(head_tag, w, c.head), tuple(body))
+
+
+def tagged(clauses: Sequence[Clause], tag: str, head_tag: str | None = None) -> str:
+    """The clauses as one program over tagged worlds: derived atoms stay in ``tag`` unless
+    ``head_tag`` names another predicate (then derivations do not chain)."""
+    w = fresh_var(clauses)
+    return "".join(f"{tagged_clause(c, tag, head_tag or tag, w)}\n" for c in clauses)
+
+
+def show(tag: str, arity: int = 2) -> str:
+    return f"#show {tag}/{arity}.\n"

@@ -1,0 +1,148 @@
+"""Rule files in the contract (``docs/rule-files.md``): loading, checking against a signature, printing.
+
+:func:`render` is the one function that turns clauses into rule-file text; every file hilp writes
+goes through it, and ``parse -> render -> parse`` gives the same :class:`RuleFile`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable, Optional, Union
+
+from .errors import InputError, Where
+from .fileio import atomic_write_text
+from .parse import parse_program
+from .signature import CUR_ACT, DEL, EVENT, PROPERTY, SUBGOAL, Signature
+from .terms import Atom, Clause, Literal, as_atom
+
+PRECONDITION, EFFECT = "precondition", "effect"
+PARTS = (PRECONDITION, EFFECT)
+
+
+@dataclass(frozen=True)
+class RuleFile:
+    """A domain model: precondition and effect clauses (plus verbatim scripts, when allowed)."""
+
+    precondition: tuple = ()
+    effect: tuple = ()
+    scripts: tuple = field(default=(), compare=False)
+    path: str = field(default="<rules>", compare=False)
+
+    def part(self, name: str) -> tuple:
+        if name == PRECONDITION:
+            return self.precondition
+        if name == EFFECT:
+            return self.effect
+        raise ValueError(f"unknown part {name!r}")
+
+    def text(self, header: str = "") -> str:
+        return render(self, header)
+
+
+def load_rules(path: Union[str, Path], signature: Signature, *, allow_scripts: bool = False) -> RuleFile:
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as err:
+        raise InputError(str(path), f"cannot read rule file: {err.strerror}") from None
+    return rules_from_text(text, signature, str(path), allow_scripts=allow_scripts)
+
+
+def rules_from_text(text: str, signature: Signature, path: str = "<rules>", *, allow_scripts: bool = False) -> RuleFile:
+    parsed = parse_program(text, path, allow_scripts=allow_scripts)
+    for name, clauses in parsed.parts.items():
+        if name not in PARTS:
+            first = clauses[0]
+            where = Where(path, first.line)
+            if name == "base":
+                raise InputError(where, f"rule outside '#program precondition.' or '#program effect.': {first}")
+            raise InputError(where, f"unknown part '#program {name}.' (a rule file has 'precondition' and 'effect')")
+    rules = RuleFile(
+        tuple(parsed.parts.get(PRECONDITION, ())),
+        tuple(parsed.parts.get(EFFECT, ())),
+        tuple(parsed.scripts),
+        path,
+    )
+    check_rules(rules, signature)
+    return rules
+
+
+def check_rules(rules: RuleFile, signature: Signature) -> None:
+    """Every clause uses declared predicates in the places their roles allow, and is safe."""
+    sub = signature.subgoal
+    for part in PARTS:
+        for c in rules.part(part):
+            where = Where(rules.path, c.line or None)
+            if part == PRECONDITION:
+                if c.head.pred != sub.name or c.head.arity != sub.arity:
+                    raise InputError(where, f"a precondition rule derives the subgoal {sub}, not {c.head}")
+                allowed = (PROPERTY, EVENT)
+            else:
+                head = c.head
+                if head.pred == DEL:
+                    inner = as_atom(head.args[0]) if head.arity == 1 else None
+                    if inner is None or signature.role_of(inner) != EVENT:
+                        raise InputError(where, f"del/1 takes an event atom: only events can be deleted, not {head}")
+                elif signature.role_of(head) != EVENT:
+                    _check_declared(head, signature, where)
+                    raise InputError(where, f"an effect rule derives an event or del(event), not {head}")
+                allowed = (SUBGOAL, PROPERTY, EVENT)
+            for lit in c.body:
+                if not isinstance(lit, Literal):
+                    continue
+                a = lit.atom
+                if a.pred == CUR_ACT and part == PRECONDITION:
+                    if a.arity != 2:
+                        raise InputError(where, f"cur_act takes 2 arguments: {a}")
+                    continue
+                _check_declared(a, signature, where)
+                role = signature.role_of(a)
+                if role not in allowed:
+                    raise InputError(where, f"{a} ({role}) may not appear in the body of a {part} rule")
+            if not c.is_safe():
+                raise InputError(where, f"unsafe rule (a variable of the head, a 'not' or a comparison is bound by no positive literal): {c}")
+
+
+def _check_declared(a: Atom, signature: Signature, where: Where) -> None:
+    p = signature.get(a.pred)
+    if a.pred == CUR_ACT:
+        raise InputError(where, f"cur_act/2 is precondition input; it cannot appear here: {a}")
+    if p is None:
+        raise InputError(where, f"unknown predicate {a.pred}/{a.arity} (not in {signature.path})")
+    if p.arity != a.arity:
+        raise InputError(where, f"{a} has {a.arity} arguments, but {p} is declared in {signature.path}")
+
+
+def render(rules: RuleFile, header: str = "") -> str:
+    """Canonical rule-file text: header comment, then the two parts, one clause per line."""
+    out: list[str] = []
+    for line in header.splitlines():
+        out.append(f"% {line}" if line else "%")
+    if out:
+        out.append("")
+    for s in rules.scripts:
+        out.extend([s, ""])
+    for part in PARTS:
+        out.append(f"#program {part}.")
+        out.extend(str(c) for c in rules.part(part))
+        out.append("")
+    return "\n".join(out)
+
+
+def write_rules(path: Union[str, Path], rules: RuleFile, header: str = "") -> None:
+    atomic_write_text(path, render(rules, header))
+
+
+def clauses_text(clauses: Iterable[Clause]) -> str:
+    return "\n".join(str(Clause(c.head, c.body)) for c in clauses)
+
+
+def default_signature_path(rules_path: Union[str, Path], given: Optional[Union[str, Path]] = None) -> Path:
+    """``--signature`` if given, else ``signature.lp`` beside the rule file; an error if neither exists."""
+    if given is not None:
+        return Path(given)
+    beside = Path(rules_path).with_name("signature.lp")
+    if beside.is_file():
+        return beside
+    raise InputError(str(rules_path), f"no signature: pass --signature SIG, or put signature.lp beside the rule file ({beside} does not exist)")

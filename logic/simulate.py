@@ -1,0 +1,113 @@
+"""Simulation on the rule-file contract, backed by clingo.
+
+:meth:`Simulator.simulate` grounds the rule file's parts by name over one transition's facts, as a
+user would with clingo's API. :meth:`Simulator.simulate_batch` answers many queries from a single
+grounding of the same rules rewritten over tagged worlds (:func:`hilp.logic.encode.tagged`); a test
+holds the two equal.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterable, Optional, Sequence
+
+from . import asp, contract, encode
+from .rulefile import EFFECT, PRECONDITION, RuleFile, render
+from .signature import Signature
+from .terms import Atom
+
+_PRE, _EFF = "pre", "eff"
+
+
+@dataclass(frozen=True)
+class Query:
+    """One question for the model: from ``state``, attempt ``subgoal``; ``observed`` is S' if known."""
+
+    state: frozenset
+    subgoal: Atom
+    observed: Optional[frozenset] = None
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """What the rules say of a query: success, the next state, and every subgoal atom derived."""
+
+    subgoal: Atom
+    success: bool
+    next_state: frozenset
+    derived_subgoals: frozenset
+    added: frozenset = frozenset()
+    deleted: frozenset = frozenset()
+
+    @property
+    def wrong_subgoals(self) -> frozenset:
+        """Derived subgoal atoms other than the attempted one (each makes the prediction wrong)."""
+        return self.derived_subgoals - {self.subgoal}
+
+
+class Simulator:
+    """Predicts transitions from a rule file; construct once, query many times."""
+
+    def __init__(self, rules: RuleFile, signature: Signature):
+        self.rules = rules
+        self.signature = signature
+        self._text = render(rules)
+        scripts = "".join(s + "\n" for s in rules.scripts)
+        self._batch_rules = (
+            scripts
+            + encode.tagged(rules.precondition, _PRE)
+            + encode.tagged(rules.effect, _EFF)
+            + encode.show(_PRE)
+            + encode.show(_EFF)
+        )
+
+    def simulate(self, state: Iterable[Atom], subgoal: Atom, observed: Optional[Iterable[Atom]] = None) -> Prediction:
+        """One query, grounding ``precondition`` and then ``effect`` by name over its facts."""
+        state = frozenset(state)
+        pre_facts = contract.precondition_facts(state, subgoal, self.signature)
+        pre_model = self._solve_part(PRECONDITION, pre_facts)
+        subgoals = frozenset(a for a in pre_model if a.pred == self.signature.subgoal.name)
+        eff_facts = contract.effect_facts(state, subgoal, self.signature, observed)
+        derived = self._solve_part(EFFECT, eff_facts) if subgoal in subgoals else ()
+        return self._predict(state, subgoal, subgoals, derived)
+
+    def _solve_part(self, part: str, facts: frozenset) -> list[Atom]:
+        sources = [("base", encode.facts(facts)), ("base", self._text)]
+        return asp.solve_atoms(sources, ["base", part], origin=self.rules.path)
+
+    def simulate_batch(self, queries: Sequence[Query]) -> list[Prediction]:
+        """Many queries from one grounding; the same answers as :meth:`simulate` one by one."""
+        if not queries:
+            return []
+        chunks = [self._batch_rules]
+        for i, q in enumerate(queries):
+            chunks.append(encode.tagged_facts(_PRE, i, contract.precondition_facts(q.state, q.subgoal, self.signature)))
+            chunks.append(encode.tagged_facts(_EFF, i, contract.effect_facts(q.state, q.subgoal, self.signature, q.observed)))
+        symbols = asp.solve([("base", "".join(chunks))], ["base"], origin=self.rules.path)
+        subgoal_name = self.signature.subgoal.name
+        pre: list[set] = [set() for _ in queries]
+        eff: list[list] = [[] for _ in queries]
+        for sym in symbols:
+            if sym.name not in (_PRE, _EFF):
+                continue
+            world, inner = sym.arguments
+            if sym.name == _PRE:
+                if inner.name == subgoal_name:
+                    pre[world.number].add(asp.symbol_to_atom(inner))
+            elif sym.name == _EFF:
+                eff[world.number].append(inner)
+        out = []
+        for i, q in enumerate(queries):
+            state = frozenset(q.state)
+            subgoals = frozenset(pre[i])
+            derived = [asp.symbol_to_atom(s) for s in eff[i]] if q.subgoal in subgoals else ()
+            out.append(self._predict(state, q.subgoal, subgoals, derived))
+        return out
+
+    def _predict(self, state: frozenset, subgoal: Atom, subgoals: frozenset, derived) -> Prediction:
+        if subgoal not in subgoals:
+            return Prediction(subgoal, False, state, subgoals)
+        added, deleted = contract.effect_changes(derived, self.signature)
+        nxt = contract.next_state(state, subgoal, derived, self.signature)
+        return Prediction(subgoal, True, nxt, subgoals, added - state, deleted & state)
+
