@@ -1,0 +1,1 @@
+"""One module per ``hilp`` subcommand (see :mod:`hilp.cli`)."""

@@ -1,0 +1,53 @@
+"""Argument and loading helpers shared by the subcommands."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Optional
+
+from hilp.logic.errors import InputError
+from hilp.logic.parse import parse_program
+from hilp.logic.rulefile import RuleFile, default_signature_path, load_rules
+from hilp.logic.signature import Signature
+
+ENVS = ("room", "robot_nav")
+
+
+def add_signature(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--signature", metavar="SIG", help="signature file (default: signature.lp beside the rule file)")
+
+
+def add_allow_scripts(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--allow-scripts",
+        action="store_true",
+        help="let rule files use #script and #include (clingo would run the code; off by default)",
+    )
+
+
+def load_domain(rules_path: str, signature: Optional[str], allow_scripts: bool = False) -> tuple[Signature, RuleFile]:
+    sig = Signature.from_file(default_signature_path(rules_path, signature))
+    return sig, load_rules(rules_path, sig, allow_scripts=allow_scripts)
+
+
+def read_facts(spec: str, what: str = "--state"):
+    """ASP facts given inline (``"connect(1,2). reach_room(1)."``) or as ``@file.lp``."""
+    if spec.startswith("@"):
+        path = Path(spec[1:])
+        try:
+            text, origin = path.read_text(encoding="utf-8"), str(path)
+        except OSError as err:
+            raise InputError(str(path), f"cannot read facts: {err.strerror}") from None
+    else:
+        text, origin = spec, what
+    parsed = parse_program(text, origin)
+    atoms = []
+    for part, clauses in parsed.parts.items():
+        for c in clauses:
+            if c.body or not c.head.is_ground():
+                raise InputError(f"{origin}:{c.line}" if c.line else origin, f"expected ground facts, got {c}")
+            atoms.append(c.head)
+        if part != "base":
+            raise InputError(origin, "facts take no #program parts")
+    return frozenset(atoms)

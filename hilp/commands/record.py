@@ -1,0 +1,51 @@
+"""``hilp record``: run an environment's random high-level explorer and write a transition log."""
+
+from __future__ import annotations
+
+import importlib
+
+from tqdm import tqdm
+
+from hilp.commands._common import ENVS
+from hilp.logic.transitions import write_log
+
+NAME = "record"
+HELP = "record a transition log from an environment"
+DESCRIPTION = """\
+Runs a random high-level explorer over the environment's oracle low-level controller and writes the
+symbolic transitions (state, subgoal, next state, success) as a JSONL log (docs/transition-logs.md).
+
+examples:
+  hilp record --env room --map train --episodes 50 --seed 0 -o room.jsonl
+  hilp record --env room --map train --episodes 50 --noise 0.2 -o noisy.jsonl
+  hilp record --env robot_nav --layout train --episodes 20 -o nav.jsonl
+"""
+
+
+def add_arguments(p) -> None:
+    p.add_argument("--env", choices=ENVS, required=True, help="which environment")
+    p.add_argument("--map", help="room map: a built-in name (train, test1, test2) or a map file")
+    p.add_argument("--layout", help="robot_nav layout: a built-in name (train, test1, test2) or a JSON file")
+    p.add_argument("--episodes", type=int, default=20, help="episodes to run (default 20)")
+    p.add_argument("--seed", type=int, default=0, help="random seed; the same seed writes the same log (default 0)")
+    p.add_argument("--noise", type=float, default=0.0, help="fraction of would-be successful subtasks recorded as failures (default 0)")
+    p.add_argument("-o", "--output", required=True, help="the log file to write")
+
+
+def run(args) -> int:
+    from hilp.logic.errors import HilpError
+
+    source = args.map if args.env == "room" else args.layout
+    if source is None:
+        raise HilpError(f"--env {args.env} needs --{'map' if args.env == 'room' else 'layout'}")
+    if not 0.0 <= args.noise < 1.0:
+        raise HilpError(f"--noise must lie in [0, 1), got {args.noise}")
+    if args.episodes < 1:
+        raise HilpError(f"--episodes must be at least 1, got {args.episodes}")
+    recorder = importlib.import_module(f"hilp.envs.{args.env}.record")
+    bar = tqdm(total=args.episodes, unit="episode", desc="record", leave=False, disable=None)
+    transitions = recorder.record(source, episodes=args.episodes, seed=args.seed, noise=args.noise, on_episode=lambda: bar.update(1))
+    n = write_log(args.output, transitions)
+    bar.close()
+    print(f"wrote {n} transitions from {args.episodes} episodes to {args.output}")
+    return 0

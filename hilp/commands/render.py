@@ -1,0 +1,38 @@
+"""``hilp render``: draw a room map or a robot-navigation layout as a PNG."""
+
+from __future__ import annotations
+
+import importlib
+
+from hilp.commands._common import ENVS
+
+NAME = "render"
+HELP = "draw a map or layout as a PNG picture"
+DESCRIPTION = """\
+Draws the environment's map (rooms, corridors, coloured locks and keys, start, target) or layout
+(arena, circles, robot) to a PNG file.
+
+examples:
+  hilp render --env room --map train -o map.png
+  hilp render --env robot_nav --layout train --seed 0 -o nav.png
+"""
+
+
+def add_arguments(p) -> None:
+    p.add_argument("--env", choices=ENVS, required=True, help="which environment")
+    p.add_argument("--map", help="room map: a built-in name or a map file")
+    p.add_argument("--layout", help="robot_nav layout: a built-in name or a JSON file")
+    p.add_argument("--seed", type=int, default=0, help="seed for randomly placed objects (default 0)")
+    p.add_argument("-o", "--output", required=True, help="the PNG file to write")
+
+
+def run(args) -> int:
+    from hilp.logic.errors import HilpError
+
+    source = args.map if args.env == "room" else args.layout
+    if source is None:
+        raise HilpError(f"--env {args.env} needs --{'map' if args.env == 'room' else 'layout'}")
+    renderer = importlib.import_module(f"hilp.envs.{args.env}.render")
+    renderer.render_png(source, args.output, seed=args.seed)
+    print(f"wrote {args.output}")
+    return 0
