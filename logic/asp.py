@@ -62,11 +62,11 @@ class _Logger:
             log.debug("clingo: %s", message.strip())
 
 
-def solve(sources: Sequence[tuple[str, str]], parts: Iterable[str], *, origin: str = "<program>") -> list[clingo.Symbol]:
+def solve(sources: Sequence[tuple[str, str]], parts: Iterable[str], *, origin: str = "<program>", shown: bool = False) -> list[clingo.Symbol]:
     """Ground ``parts`` of the program made of ``sources`` (``(part, text)`` pairs), return the model.
 
     The programs hilp grounds are stratified, so there is exactly one answer set; an unsatisfiable
-    program (a user's constraint) yields ``[]``.
+    program yields ``[]``. With ``shown``, only the atoms the program's ``#show`` statements select.
     """
     logger = _Logger()
     ctl = clingo.Control(["--warn=none"], logger=logger, message_limit=5)
@@ -79,7 +79,7 @@ def solve(sources: Sequence[tuple[str, str]], parts: Iterable[str], *, origin: s
     symbols: list[clingo.Symbol] = []
 
     def on_model(model: clingo.Model) -> None:
-        symbols.extend(model.symbols(atoms=True))
+        symbols.extend(model.symbols(shown=True) if shown else model.symbols(atoms=True))
 
     ctl.solve(on_model=on_model)
     return symbols

@@ -83,13 +83,11 @@ class Simulator:
         for i, q in enumerate(queries):
             chunks.append(encode.tagged_facts(_PRE, i, contract.precondition_facts(q.state, q.subgoal, self.signature)))
             chunks.append(encode.tagged_facts(_EFF, i, contract.effect_facts(q.state, q.subgoal, self.signature, q.observed)))
-        symbols = asp.solve([("base", "".join(chunks))], ["base"], origin=self.rules.path)
+        symbols = asp.solve([("base", "".join(chunks))], ["base"], origin=self.rules.path, shown=True)
         subgoal_name = self.signature.subgoal.name
         pre: list[set] = [set() for _ in queries]
         eff: list[list] = [[] for _ in queries]
         for sym in symbols:
-            if sym.name not in (_PRE, _EFF):
-                continue
             world, inner = sym.arguments
             if sym.name == _PRE:
                 if inner.name == subgoal_name:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Iterable, Iterator, Optional, Union
 
@@ -26,6 +26,7 @@ class Transition:
     steps: Optional[int] = None
     episode: Optional[int] = None
     env: Optional[str] = None
+    line: Optional[int] = field(default=None, compare=False)  # where it was read from, for messages
 
     def to_json(self) -> dict:
         out = {
@@ -48,15 +49,19 @@ def current_subgoal(state: Iterable[Atom], signature: Signature) -> Optional[Ato
     return found[0] if len(found) == 1 else None
 
 
+def check_state(atoms: Iterable[Atom], signature: Signature, where: Union[Where, str], what: str = "state") -> None:
+    """Every atom is in the signature and the state holds exactly one subgoal atom."""
+    subs = [a for a in atoms if signature.check_atom(a, where) == SUBGOAL]
+    if len(subs) != 1:
+        found = "no" if not subs else f"{len(subs)} (" + ", ".join(sorted(map(str, subs))) + ")"
+        raise InputError(where, f"{what} has {found} subgoal atoms; it must hold exactly one ({signature.subgoal})")
+
+
 def check_transition(t: Transition, signature: Signature, where: Union[Where, str]) -> None:
     """The transition's atoms are in the signature and each state holds exactly one subgoal atom."""
-    sub = signature.subgoal
     signature.check_atom(t.subgoal, where, roles=(SUBGOAL,))
-    for key, atoms in (("state", t.state), ("next_state", t.next_state)):
-        subs = [a for a in atoms if signature.check_atom(a, where) == SUBGOAL]
-        if len(subs) != 1:
-            found = "no" if not subs else f"{len(subs)} (" + ", ".join(sorted(map(str, subs))) + ")"
-            raise InputError(where, f"{key} has {found} subgoal atoms; it must hold exactly one ({sub})")
+    check_state(t.state, signature, where, "state")
+    check_state(t.next_state, signature, where, "next_state")
 
 
 def transition_from_json(obj: object, signature: Signature, where: Where) -> Transition:
@@ -115,7 +120,7 @@ def iter_log(path: Union[str, Path], signature: Signature) -> Iterator[Transitio
                 obj = json.loads(line)
             except json.JSONDecodeError as err:
                 raise InputError(Where(str(path), number, err.colno), f"not valid JSON: {err.msg}") from None
-            yield transition_from_json(obj, signature, where)
+            yield replace(transition_from_json(obj, signature, where), line=number)
 
 
 def read_log(path: Union[str, Path], signature: Signature) -> list[Transition]:

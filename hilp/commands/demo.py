@@ -1,0 +1,50 @@
+"""``hilp demo``: the main job on built-in defaults (what `make demo` runs)."""
+
+from __future__ import annotations
+
+import importlib.util
+import shlex
+from pathlib import Path
+
+NAME = "demo"
+HELP = "run the main job on built-in defaults"
+DESCRIPTION = """\
+Checks the shipped reference rules of every domain against the shipped example logs and simulates a
+transition; where the room environment is installed, records a room log on the train map and checks
+the reference rules against it. Outputs go to --out (default demo_out/).
+"""
+
+
+def add_arguments(p) -> None:
+    p.add_argument("--out", default="demo_out", help="folder for the demo's files (default demo_out/)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+
+
+def _run(argv: list[str]) -> None:
+    from hilp.cli import main
+
+    print("$ hilp " + shlex.join(argv))
+    rc = main(argv)
+    if rc != 0:
+        raise SystemExit(rc)
+    print()
+
+
+def run(args) -> int:
+    from hilp.logic.resources import domains, shipped
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    for domain in domains():
+        _run(["check", str(shipped(domain, "reference.lp")), str(shipped(domain, "example.jsonl"))])
+    _run([
+        "simulate", str(shipped("room", "reference.lp")),
+        "--state", "reach_room(1). visited(1). connect(1,2). connect(2,1). has_key_color(green).",
+        "--subgoal", "reach_room(2)",
+        "--observed", "connect(1,2). connect(2,1). room_has_key_color(2,red).",
+    ])
+    if importlib.util.find_spec("hilp.envs.room.record") is not None:
+        log = out / "room_train.jsonl"
+        _run(["record", "--env", "room", "--map", "train", "--episodes", "30", "--seed", str(args.seed), "-o", str(log)])
+        _run(["check", str(shipped("room", "reference.lp")), str(log)])
+    return 0

@@ -1,0 +1,104 @@
+"""Writes the small example logs shipped in rules/<domain>/example.jsonl.
+
+Each comes from a tiny hand-made symbolic world, written here independently of the rule files, so
+that `hilp check rules/<domain>/reference.lp rules/<domain>/example.jsonl` tests the rules against
+something they did not produce. Logs recorded from the environments (`hilp record`) are larger.
+
+    .venv/bin/python scripts/make_example_logs.py
+"""
+
+from __future__ import annotations
+
+import random
+from pathlib import Path
+
+from hilp.logic.terms import atom
+from hilp.logic.transitions import Transition, write_log
+
+ROOT = Path(__file__).resolve().parent.parent / "rules"
+
+# Room: 2x3 rooms.  1 - 2 =R= 3        corridors: 1-2, 1-4, 5-6, 3-6; locks: 2-3 red, 4-5 green
+#                   |         |        keys: red in 4, green in 2, blue in 6
+#                   4 =G= 5 - 6
+CORRIDORS = {(1, 2), (1, 4), (5, 6), (3, 6)}
+LOCKS = {(2, 3): "red", (4, 5): "green"}
+KEYS = {4: "red", 2: "green", 6: "blue"}
+
+
+def room_observed(visited: set) -> set:
+    out = set()
+    for (a, b) in CORRIDORS:
+        if a in visited or b in visited:
+            out |= {atom("connect", a, b), atom("connect", b, a)}
+    for (a, b), c in LOCKS.items():
+        if a in visited or b in visited:
+            out |= {atom("lock", a, b, c), atom("lock", b, a, c)}
+    for r, c in KEYS.items():
+        if r in visited:
+            out.add(atom("room_has_key_color", r, c))
+    return out
+
+
+def room_state(room: int, visited: set, key) -> frozenset:
+    s = {atom("reach_room", room)} | {atom("visited", v) for v in visited} | room_observed(visited)
+    if key:
+        s.add(atom("has_key_color", key))
+    return frozenset(s)
+
+
+def room_log(seed: int = 0, episodes: int = 6, steps: int = 12) -> list:
+    rng = random.Random(seed)
+    out = []
+    for ep in range(episodes):
+        room, visited, key = 1, {1}, None
+        for _ in range(steps):
+            target = rng.randint(1, 6)
+            pair = tuple(sorted((room, target)))
+            ok = pair in CORRIDORS or (pair in LOCKS and LOCKS[pair] == key)
+            before = room_state(room, visited, key)
+            if ok:
+                room = target
+                visited = visited | {room}
+                key = KEYS.get(room, key)
+            after = room_state(room, visited, key)
+            out.append(Transition(before, atom("reach_room", target), after, ok, episode=ep, env="room:example"))
+            if room == 6:
+                break
+    return out
+
+
+# Robot navigation: circles 1 red, 2 yellow, 3 grey, 4 black; start is an object of its own.
+COLOURS = {1: "red", 2: "yellow", 3: "grey", 4: "black"}
+REACH = {("start", 1), ("start", 2), ("start", 3), (1, 2), (2, 1), (1, 3), (3, 1), (2, 4), (4, 2), (3, 4), (4, 3), (2, 3), (3, 2)}
+NEEDS = {"yellow": "red", "black": "grey"}
+
+
+def nav_state(at, visited: set) -> frozenset:
+    s = {atom("achieve_obj", at)} | {atom(f"is_{c}", o) for o, c in COLOURS.items()}
+    s |= {atom("connect", a, b) for a, b in REACH}
+    s |= {atom(f"visited_{c}") for c in visited}
+    return frozenset(s)
+
+
+def nav_log(seed: int = 0, episodes: int = 8, steps: int = 8) -> list:
+    rng = random.Random(seed)
+    out = []
+    for ep in range(episodes):
+        at, visited = "start", set()
+        for _ in range(steps):
+            target = rng.randint(1, 4)
+            colour = COLOURS[target]
+            ok = (at, target) in REACH and (colour not in NEEDS or NEEDS[colour] in visited)
+            before = nav_state(at, visited)
+            if ok:
+                at, visited = target, visited | {colour}
+            out.append(Transition(before, atom("achieve_obj", target), nav_state(at, visited), ok, episode=ep, env="robot_nav:example"))
+            if len(visited) == 4:
+                break
+    return out
+
+
+if __name__ == "__main__":
+    for name, log in (("room", room_log()), ("robot_nav", nav_log())):
+        n = write_log(ROOT / name / "example.jsonl", log)
+        print(f"{name}: {n} transitions, {sum(t.success for t in log)} successes")
