@@ -10,13 +10,21 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import pkgutil
 import sys
 from typing import Optional, Sequence
 
 from hilp import __version__
 
-# Subcommands in the order `hilp --help` lists them.
-COMMANDS = ("check", "simulate", "record", "render", "demo")
+# The order `hilp --help` lists subcommands in; any other module of hilp.commands comes after.
+ORDER = ("induce", "check", "simulate", "plan", "explain", "record", "render", "train", "demo")
+
+
+def command_names() -> list[str]:
+    import hilp.commands
+
+    found = {m.name for m in pkgutil.iter_modules(hilp.commands.__path__) if not m.name.startswith("_")}
+    return [n for n in ORDER if n in found] + sorted(found - set(ORDER))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -32,7 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"hilp {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress details on stderr")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", title="commands")
-    for name in COMMANDS:
+    for name in command_names():
         module = importlib.import_module(f"hilp.commands.{name}")
         p = sub.add_parser(name, help=module.HELP, description=module.DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
         module.add_arguments(p)
