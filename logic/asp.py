@@ -6,6 +6,7 @@ and solves goes through :func:`solve`. Symbols are copied out of the model insid
 
 from __future__ import annotations
 
+import functools
 import logging
 from typing import Iterable, Sequence
 
@@ -37,7 +38,23 @@ def symbol_to_term(sym: clingo.Symbol) -> Term:
 
 
 def parse_atom(text: str, where: Where | str = "<input>") -> Atom:
-    """A ground atom from any spelling clingo's term parser accepts (``lock(1, 2, red)``)."""
+    """A ground atom from any spelling clingo's term parser accepts (``lock(1, 2, red)``).
+
+    Successful parses are cached by text: logs repeat the same atoms on every line.
+    """
+    found = _parsed(text)
+    return found if found is not None else _parse_atom(text, where)
+
+
+@functools.lru_cache(maxsize=1 << 16)
+def _parsed(text: str):
+    try:
+        return _parse_atom(text, "<input>")
+    except InputError:
+        return None
+
+
+def _parse_atom(text: str, where: Where | str) -> Atom:
     messages: list[str] = []
     try:
         sym = clingo.parse_term(text.strip(), logger=lambda _code, msg: messages.append(msg))
