@@ -79,20 +79,26 @@ class _Logger:
             log.debug("clingo: %s", message.strip())
 
 
-def solve(sources: Sequence[tuple[str, str]], parts: Iterable[str], *, origin: str = "<program>", shown: bool = False) -> list[clingo.Symbol]:
+def solve(
+    sources: Sequence[tuple[str, str]], parts: Iterable[str], *, origin: str = "<program>", shown: bool = False, scripts: bool = False
+) -> list[clingo.Symbol]:
     """Ground ``parts`` of the program made of ``sources`` (``(part, text)`` pairs), return the model.
 
     The programs hilp grounds are stratified, so there is exactly one answer set; an unsatisfiable
     program yields ``[]``. With ``shown``, only the atoms the program's ``#show`` statements select.
+    ``scripts`` enables clingo's Python scripting: only for rule files the user allowed to run code.
     """
+    if scripts:
+        _enable_python()
     logger = _Logger()
     ctl = clingo.Control(["--warn=none"], logger=logger, message_limit=5)
     try:
         for part, text in sources:
             ctl.add(part, [], text)
         ctl.ground([(p, []) for p in parts])
-    except RuntimeError:
-        raise InputError(origin, "; ".join(logger.errors) or "clingo could not ground the program") from None
+    except RuntimeError as err:
+        detail = "; ".join(logger.errors) or str(err).split("error:", 1)[-1].strip() or "clingo could not ground the program"
+        raise InputError(origin, detail) from None
     symbols: list[clingo.Symbol] = []
 
     def on_model(model: clingo.Model) -> None:
@@ -102,6 +108,18 @@ def solve(sources: Sequence[tuple[str, str]], parts: Iterable[str], *, origin: s
     return symbols
 
 
-def solve_atoms(sources: Sequence[tuple[str, str]], parts: Iterable[str], *, origin: str = "<program>") -> list[Atom]:
+def solve_atoms(sources: Sequence[tuple[str, str]], parts: Iterable[str], **kwargs) -> list[Atom]:
     """:func:`solve`, with the model's atoms as hilp values."""
-    return [symbol_to_atom(s) for s in solve(sources, parts, origin=origin)]
+    return [symbol_to_atom(s) for s in solve(sources, parts, **kwargs)]
+
+
+_python_enabled = False
+
+
+def _enable_python() -> None:
+    global _python_enabled
+    if not _python_enabled:
+        import clingo.script
+
+        clingo.script.enable_python()
+        _python_enabled = True

@@ -73,7 +73,7 @@ class Simulator:
 
     def _solve_part(self, part: str, facts: frozenset) -> list[Atom]:
         sources = [("base", encode.facts(facts)), ("base", self._text)]
-        return asp.solve_atoms(sources, ["base", part], origin=self.rules.path)
+        return asp.solve_atoms(sources, ["base", part], origin=self.rules.path, scripts=bool(self.rules.scripts))
 
     def simulate_batch(self, queries: Sequence[Query]) -> list[Prediction]:
         """Many queries from one grounding; the same answers as :meth:`simulate` one by one."""
@@ -83,7 +83,7 @@ class Simulator:
         for i, q in enumerate(queries):
             chunks.append(encode.tagged_facts(_PRE, i, contract.precondition_facts(q.state, q.subgoal, self.signature)))
             chunks.append(encode.tagged_facts(_EFF, i, contract.effect_facts(q.state, q.subgoal, self.signature, q.observed)))
-        symbols = asp.solve([("base", "".join(chunks))], ["base"], origin=self.rules.path, shown=True)
+        symbols = asp.solve([("base", "".join(chunks))], ["base"], origin=self.rules.path, shown=True, scripts=bool(self.rules.scripts))
         subgoal_name = self.signature.subgoal.name
         pre: list[set] = [set() for _ in queries]
         eff: list[list] = [[] for _ in queries]

@@ -46,13 +46,14 @@ def room_state(room: int, visited: set, key) -> frozenset:
     return frozenset(s)
 
 
-def room_log(seed: int = 0, episodes: int = 6, steps: int = 12) -> list:
+def room_log(seed: int = 0, episodes: int = 6, steps: int = 14) -> list:
     rng = random.Random(seed)
     out = []
     for ep in range(episodes):
         room, visited, key = 1, {1}, None
         for _ in range(steps):
-            target = rng.randint(1, 6)
+            near = [b for (a, b) in CORRIDORS | set(LOCKS) if a == room] + [a for (a, b) in CORRIDORS | set(LOCKS) if b == room]
+            target = rng.choice(sorted(near)) if rng.random() < 0.7 else rng.randint(1, 6)
             pair = tuple(sorted((room, target)))
             ok = pair in CORRIDORS or (pair in LOCKS and LOCKS[pair] == key)
             before = room_state(room, visited, key)

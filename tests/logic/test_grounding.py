@@ -1,0 +1,84 @@
+"""One clingo grounding of all candidates over all worlds gives each clause's true instances."""
+
+import itertools
+import random
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from hilp.logic import contract
+from hilp.logic.asp import parse_atom
+from hilp.logic.grounding import ground_clauses
+from hilp.logic.refinement import PRECONDITION, Refiner
+from hilp.logic.terms import Comparison, Const, Literal, Var, substitute
+
+
+def naive_instances(clause, world):
+    """Every (head, body) instance by brute force over the world's constants."""
+    consts = sorted({t for a in world for t in a.args}, key=str)
+    vs = clause.variables()
+    out = set()
+    for values in itertools.product(consts, repeat=len(vs)):
+        m = dict(zip(vs, values))
+        body = [substitute(b, m) for b in clause.body]
+        ok = True
+        for b in body:
+            if isinstance(b, Literal):
+                ok &= b.atom in world
+            else:
+                assert b.op == "!="
+                ok &= b.left != b.right
+        if ok:
+            out.add((substitute(clause.head, m), tuple(b.atom for b in body if isinstance(b, Literal))))
+    return out
+
+
+def random_world(rng, sig):
+    n = rng.randint(2, 4)
+    s = {f"reach_room({rng.randint(1, n)})"}
+    for a in range(1, n + 1):
+        for b in range(1, n + 1):
+            if a != b and rng.random() < 0.4:
+                s.add(f"connect({a},{b})")
+            if a != b and rng.random() < 0.2:
+                s.add(f"lock({a},{b},{rng.choice(['red', 'green'])})")
+        if rng.random() < 0.4:
+            s.add(f"visited({a})")
+    if rng.random() < 0.5:
+        s.add(f"has_key_color({rng.choice(['red', 'green'])})")
+    state = frozenset(parse_atom(x) for x in s)
+    return contract.precondition_facts(state, parse_atom(f"reach_room({rng.randint(1, n)})"), sig)
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.integers(0, 10**6))
+def test_grounding_matches_brute_force(room_sig, seed):
+    rng = random.Random(seed)
+    r = Refiner(room_sig, PRECONDITION, max_body=3)
+    pool = [c for c in r.descendants(r.roots()[0], 2) if c.is_safe()]
+    clauses = rng.sample(pool, 12)
+    worlds = [random_world(rng, room_sig) for _ in range(4)]
+    g = ground_clauses(clauses, worlds)
+    for c, cg in zip(clauses, g.clauses):
+        for w, world in enumerate(worlds):
+            got = {(g.atoms[h], tuple(g.atoms[b] for b in body)) for ww, h, body in zip(cg.world, cg.head, cg.body) if ww == w}
+            assert got == naive_instances(c, world), str(c)
+
+
+def test_facts_index_the_worlds(room_sig):
+    worlds = [random_world(random.Random(i), room_sig) for i in range(3)]
+    g = ground_clauses([], worlds)
+    for w, world in enumerate(worlds):
+        assert {g.atoms[i] for i in g.facts[w]} == set(world)
+
+
+def test_chain_lets_derived_heads_feed_other_bodies(room_sig):
+    from hilp.logic.terms import Atom, Clause
+
+    a = Clause(Atom("p", (Var("X"),)), (Literal(Atom("q", (Var("X"),))),))
+    b = Clause(Atom("r", (Var("X"),)), (Literal(Atom("p", (Var("X"),))), Comparison("!=", Var("X"), Const(2))))
+    world = [parse_atom("q(1)"), parse_atom("q(2)")]
+    plain = ground_clauses([a, b], [world])
+    assert len(plain.clauses[0]) == 2 and len(plain.clauses[1]) == 0
+    chained = ground_clauses([a, b], [world], chain=True)
+    assert [str(chained.atoms[h]) for h in chained.clauses[1].head] == ["r(1)"]
