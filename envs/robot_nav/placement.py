@@ -1,0 +1,94 @@
+"""Where an episode's circles and robot lie: drawn at every reset from the env's ``np_random``.
+
+Circles keep ``min_spacing`` between centres and ``WALL_GAP`` from the walls; the robot starts
+``START_GAP`` from every circle centre. So that ``connect`` is never a close call, no planned route
+may need within ``BAND`` (15%) of the option budget T_s: circles are placed one by one, each
+candidate rejected when a straight route to an earlier place lies in the band, and the finished
+layout is checked with the full planner (detours included) and drawn again if any route does.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .layout import Layout
+from .routes import START_STEPS, STEP_LENGTH, Planner
+
+WALL_GAP = 1.0  # circle centre to wall, metres
+START_GAP = 1.0  # robot start to circle centre, metres
+START_WALL_GAP = 0.5
+BAND = 0.15
+CANDIDATES = 64
+MAX_DRAWS = 500
+
+
+@dataclass(frozen=True)
+class Placement:
+    """One episode's geometry and the ``connect`` estimates derived from it."""
+
+    centres: np.ndarray  # (N, 2)
+    start: np.ndarray  # (2,)
+    heading: float
+    planner: Planner
+    steps: dict  # (source, target) -> estimated oracle steps; sources "start" and 1..N
+
+    def connected(self, budget: int) -> frozenset:
+        """The (source, target) pairs whose route takes fewer than ``budget`` steps."""
+        return frozenset(pair for pair, n in self.steps.items() if n < budget)
+
+
+def in_band(steps: float, budget: int) -> bool:
+    return (1 - BAND) * budget <= steps <= (1 + BAND) * budget
+
+
+def place(layout: Layout, rng: np.random.Generator, budget: int) -> Placement:
+    """Draw a placement for ``layout``; raises RuntimeError if the arena cannot hold one."""
+    for _ in range(MAX_DRAWS):
+        drawn = _draw(layout, rng, budget)
+        if drawn is None:
+            continue
+        start, centres = drawn
+        planner = Planner(centres, layout.circle_radius, layout.width, layout.height)
+        steps = planner.connect_steps(start)
+        if not any(in_band(n, budget) for n in steps.values()):
+            heading = float(rng.uniform(-math.pi, math.pi))
+            return Placement(centres, start, heading, planner, steps)
+    raise RuntimeError(
+        f"layout {layout.name!r}: no placement of {len(layout.circles)} circles in a "
+        f"{layout.width:g} x {layout.height:g} arena after {MAX_DRAWS} draws; enlarge the arena or lower min_spacing"
+    )
+
+
+def _draw(layout: Layout, rng: np.random.Generator, budget: int):
+    """Sequential rejection sampling; None when some circle found no candidate."""
+    lo = np.array([START_WALL_GAP, START_WALL_GAP])
+    hi = np.array([layout.width, layout.height]) - START_WALL_GAP
+    start = rng.uniform(lo, hi)
+    lo = np.array([WALL_GAP, WALL_GAP])
+    hi = np.array([layout.width, layout.height]) - WALL_GAP
+    if np.any(hi <= lo):
+        return None
+    placed: list = []
+    low, high = (1 - BAND) * budget, (1 + BAND) * budget
+    for _ in layout.circles:
+        cand = rng.uniform(lo, hi, size=(CANDIDATES, 2))
+        ok = np.linalg.norm(cand - start, axis=1) >= START_GAP
+        ok &= _straight_steps(cand, start, layout.circle_radius, low, high)
+        for c in placed:
+            d = np.linalg.norm(cand - c, axis=1)
+            ok &= d >= layout.min_spacing
+            ok &= _straight_steps(cand, c, layout.circle_radius, low, high)
+        hits = np.flatnonzero(ok)
+        if len(hits) == 0:
+            return None
+        placed.append(cand[hits[0]])
+    return start, np.array(placed)
+
+
+def _straight_steps(cand: np.ndarray, other: np.ndarray, radius: float, low: float, high: float) -> np.ndarray:
+    """Candidates whose straight-line step estimate to ``other`` stays out of the band."""
+    steps = START_STEPS + np.maximum(np.linalg.norm(cand - other, axis=1) - radius, 0.0) / STEP_LENGTH
+    return (steps < low) | (steps > high)
