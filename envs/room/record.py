@@ -29,7 +29,7 @@ from .subtask import DEFAULT_BUDGET, run_subtask
 
 P_LATTICE = 0.6
 P_KNOWN = 0.25
-MAX_SUBGOALS = 60
+MAX_SUBGOALS = 100
 
 
 def choose_subgoal(env: RoomEnv, rng: np.random.Generator) -> int:
