@@ -13,7 +13,7 @@ from . import labels
 from .layout import Layout, load_layout
 from .physics import Body, RobotParams
 from .placement import Placement, place
-from .sensors import LIDAR_SIZE, OBS_SIZE, Sensors
+from .sensors import LIDAR_SIZE, OBS_SIZE, OBS_SLICES, Sensors
 
 GOAL_SIZE = 3  # cos and sin of the target's bearing in the body frame, distance / arena diagonal
 
@@ -27,7 +27,8 @@ class RobotNavEnv(gym.Env):
     an entry that breaks the constraint is no visit. In the built-in layouts a yellow circle counts
     only after a red one was visited, a black one only after a grey one; other colours are free.
     The constraints are not observed. The episode is won once a circle of every colour present
-    was visited; ``info["goal"]`` states this symbolically (``visited_red``, ...).
+    was visited; ``info["goal"]`` states this symbolically, as the tuple of event atoms that must all
+hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as atoms).
 
     Circles and robot are drawn at random at every reset (``np_random``; see
     :mod:`hilp.envs.robot_nav.placement`).
@@ -91,14 +92,19 @@ class RobotNavEnv(gym.Env):
         self.n = len(lay.circles)
         self.diagonal = math.hypot(lay.width, lay.height)
         self.goal = labels.goal(lay.circles)
+        self._goal_text = tuple(str(a) for a in self.goal)
         self._colours_needed = frozenset(lay.circles)
         self.action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)
-        low = np.full(OBS_SIZE, -np.inf, dtype=np.float32)
-        high = np.full(OBS_SIZE, np.inf, dtype=np.float32)
-        low[:LIDAR_SIZE], high[:LIDAR_SIZE] = 0.0, 1.0
+        high = np.ones(OBS_SIZE, dtype=np.float32)
+        speed = 2.0 * params.accel / params.drag  # twice the top speed
+        high[OBS_SLICES["accelerometer"]] = 2.0 * speed / params.dt
+        high[OBS_SLICES["velocimeter"]] = speed
+        high[OBS_SLICES["gyro"]] = params.turn_rate
+        low = -high
+        low[:LIDAR_SIZE] = 0.0
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         glow = np.concatenate([low, np.array([-1, -1, 0], np.float32)])
-        ghigh = np.concatenate([high, np.array([1, 1, np.inf], np.float32)])
+        ghigh = np.concatenate([high, np.array([1, 1, 1], np.float32)])
         self.goal_observation_space = spaces.Box(glow, ghigh, dtype=np.float32)
         self.placement: Optional[Placement] = None
         self._connected = frozenset()
@@ -223,4 +229,4 @@ class RobotNavEnv(gym.Env):
         return self.sensors.observe(b.x, b.y, b.angle, vel, acc, b.omega)
 
     def _get_info(self, visit: Optional[int]) -> dict:
-        return {"goal": self.goal, "at": self._at, "visited": visit, "is_success": self.solved}
+        return {"goal": self._goal_text, "at": self._at, "visited": visit, "is_success": self.solved}

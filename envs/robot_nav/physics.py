@@ -40,6 +40,7 @@ class Body:
         self.width, self.height = width, height
         self.space = pymunk.Space()
         self.space.gravity = (0.0, 0.0)
+        self.space.collision_slop = 0.002  # pymunk's default (0.1) assumes pixels; we work in metres
         self.body = pymunk.Body(params.mass, math.inf)
         shape = pymunk.Circle(self.body, params.radius)
         shape.friction = 0.0
