@@ -31,11 +31,22 @@ def cur_act(state: Iterable[Atom], subgoal: Atom, signature: Signature) -> Atom:
     return Atom(CUR_ACT, (current.args[0], subgoal.args[0]))
 
 
+def part_facts(state: Iterable[Atom], subgoal: Atom, signature: Signature, observed: Optional[Iterable[Atom]] = None) -> tuple[frozenset, frozenset, frozenset]:
+    """(facts both parts see, precondition-only facts, effect-only facts) of one transition.
+
+    Both parts see S minus its subgoal atoms; the precondition part adds ``cur_act(X,Y)``; the
+    effect part adds the properties of S' (``observed``; the properties known in S without one) and g.
+    """
+    current, rest = split_state(state, signature)
+    pre_only = frozenset({Atom(CUR_ACT, (current.args[0], subgoal.args[0]))})
+    seen = observed_properties(observed, signature) - rest if observed is not None else frozenset()
+    return rest, pre_only, seen | {subgoal}
+
+
 def precondition_facts(state: Iterable[Atom], subgoal: Atom, signature: Signature) -> frozenset:
     """S minus its subgoal atoms, plus ``cur_act(X,Y)``."""
-    state = frozenset(state)
-    current, rest = split_state(state, signature)
-    return rest | {Atom(CUR_ACT, (current.args[0], subgoal.args[0]))}
+    common, pre_only, _ = part_facts(state, subgoal, signature)
+    return common | pre_only
 
 
 def observed_properties(atoms: Iterable[Atom], signature: Signature) -> frozenset:
@@ -44,10 +55,8 @@ def observed_properties(atoms: Iterable[Atom], signature: Signature) -> frozense
 
 def effect_facts(state: Iterable[Atom], subgoal: Atom, signature: Signature, observed: Optional[Iterable[Atom]] = None) -> frozenset:
     """S minus its subgoal atoms, plus the properties of S' (of S when there is no S'), plus g."""
-    state = frozenset(state)
-    _, rest = split_state(state, signature)
-    seen = observed_properties(observed, signature) if observed is not None else frozenset()
-    return rest | seen | {subgoal}
+    common, _, eff_only = part_facts(state, subgoal, signature, observed)
+    return common | eff_only
 
 
 def next_state(state: Iterable[Atom], subgoal: Atom, derived: Iterable[Atom], signature: Signature) -> frozenset:

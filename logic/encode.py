@@ -33,9 +33,15 @@ def tag_atom(tag: str, world, a: Atom) -> Atom:
     return Atom(tag, (w, a))
 
 
-def tagged_facts(tag: str, world: int, atoms: Iterable[Atom]) -> str:
-    w = Const(world)
-    return "".join(f"{tag}({w},{a}).\n" for a in atoms) + f"{WORLD}({w}).\n"
+def tagged_facts(tag: str, world: int, atoms: Iterable[Atom], declare: bool = True) -> str:
+    """``tag(world,a).`` for each atom, and ``world(world).`` unless ``declare`` is off."""
+    text = "".join(f"{tag}({world},{a}).\n" for a in atoms)
+    return text + f"{WORLD}({world}).\n" if declare else text
+
+
+def copy_tag(source: str, target: str) -> str:
+    """``target(W,A) :- source(W,A).``: facts shared by two tagged parts are written once."""
+    return f"{target}(W,A) :- {source}(W,A).\n"
 
 
 def tagged_clause(c: Clause, tag: str, head_tag: str, w: Var) -> Clause:
@@ -60,3 +66,17 @@ def tagged(clauses: Sequence[Clause], tag: str, head_tag: str | None = None) -> 
 
 def show(tag: str, arity: int = 2) -> str:
     return f"#show {tag}/{arity}.\n"
+
+
+def pattern(name: str, arity: int, prefix: str = "V") -> Atom:
+    """``name(V1,...,Vn)``: the atom pattern of a predicate."""
+    return Atom(name, tuple(Var(f"{prefix}{i + 1}") for i in range(arity)))
+
+
+def show_tagged(tag: str, patterns: Iterable[Atom]) -> str:
+    """Show only the tagged atoms that match ``patterns``: ``#show tag(W,p) : tag(W,p).``
+
+    Includes ``#show.``, which hides every atom not shown explicitly.
+    """
+    w = Var("W")
+    return "#show.\n" + "".join(f"#show {tag_atom(tag, w, p)} : {tag_atom(tag, w, p)}.\n" for p in patterns)

@@ -13,10 +13,10 @@ from typing import Iterable, Optional, Sequence
 
 from . import asp, contract, encode
 from .rulefile import EFFECT, PRECONDITION, RuleFile, render
-from .signature import Signature
+from .signature import DEL, Signature
 from .terms import Atom
 
-_PRE, _EFF = "pre", "eff"
+_PRE, _EFF, _SHARED = "pre", "eff", "s"
 
 
 @dataclass(frozen=True)
@@ -53,12 +53,16 @@ class Simulator:
         self.signature = signature
         self._text = render(rules)
         scripts = "".join(s + "\n" for s in rules.scripts)
+        sub = signature.subgoal
+        events = [encode.pattern(e.name, e.arity) for e in signature.events]
         self._batch_rules = (
             scripts
             + encode.tagged(rules.precondition, _PRE)
             + encode.tagged(rules.effect, _EFF)
-            + encode.show(_PRE)
-            + encode.show(_EFF)
+            + encode.copy_tag(_SHARED, _PRE)
+            + encode.copy_tag(_SHARED, _EFF)
+            + encode.show_tagged(_PRE, [encode.pattern(sub.name, sub.arity)])
+            + encode.show_tagged(_EFF, events + [Atom(DEL, (e,)) for e in events])
         )
 
     def simulate(self, state: Iterable[Atom], subgoal: Atom, observed: Optional[Iterable[Atom]] = None) -> Prediction:
@@ -81,24 +85,27 @@ class Simulator:
             return []
         chunks = [self._batch_rules]
         for i, q in enumerate(queries):
-            chunks.append(encode.tagged_facts(_PRE, i, contract.precondition_facts(q.state, q.subgoal, self.signature)))
-            chunks.append(encode.tagged_facts(_EFF, i, contract.effect_facts(q.state, q.subgoal, self.signature, q.observed)))
+            common, pre_only, eff_only = contract.part_facts(q.state, q.subgoal, self.signature, q.observed)
+            chunks.append(encode.tagged_facts(_SHARED, i, common))
+            chunks.append(encode.tagged_facts(_PRE, i, pre_only, declare=False))
+            chunks.append(encode.tagged_facts(_EFF, i, eff_only, declare=False))
         symbols = asp.solve([("base", "".join(chunks))], ["base"], origin=self.rules.path, shown=True, scripts=bool(self.rules.scripts))
-        subgoal_name = self.signature.subgoal.name
         pre: list[set] = [set() for _ in queries]
         eff: list[list] = [[] for _ in queries]
+        # One C call per symbol: its text "pre(W,atom)", split in Python; atoms parse from a cache.
         for sym in symbols:
-            world, inner = sym.arguments
-            if sym.name == _PRE:
-                if inner.name == subgoal_name:
-                    pre[world.number].add(asp.symbol_to_atom(inner))
-            elif sym.name == _EFF:
-                eff[world.number].append(inner)
+            text = str(sym)
+            tag, _, rest = text.partition("(")
+            world, _, inner = rest[:-1].partition(",")
+            if tag == _PRE:
+                pre[int(world)].add(inner)
+            else:
+                eff[int(world)].append(inner)
         out = []
         for i, q in enumerate(queries):
             state = frozenset(q.state)
-            subgoals = frozenset(pre[i])
-            derived = [asp.symbol_to_atom(s) for s in eff[i]] if q.subgoal in subgoals else ()
+            subgoals = frozenset(asp.parse_atom(t) for t in pre[i])
+            derived = [asp.parse_atom(t) for t in eff[i]] if q.subgoal in subgoals else ()
             out.append(self._predict(state, q.subgoal, subgoals, derived))
         return out
 

@@ -44,11 +44,26 @@ class Const:
 class Atom:
     """``pred(arg, ...)``; also a compound term inside another atom (``del(has_key_color(red))``).
 
-    The empty predicate name is a tuple term, as in clingo: ``(a,b)``, ``(a,)``.
+    The empty predicate name is a tuple term, as in clingo: ``(a,b)``, ``(a,)``. Atoms live in
+    many sets and are printed into many programs, so the hash and the text are computed once.
     """
 
     pred: str
     args: tuple = ()
+    _hash: int = field(default=0, init=False, compare=False, repr=False)
+    _text: str = field(default="", init=False, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_hash", hash((self.pred, self.args)))
+        inner = ",".join(str(a) for a in self.args)
+        if not self.pred:
+            text = f"({inner},)" if len(self.args) == 1 else f"({inner})"
+        else:
+            text = f"{self.pred}({inner})" if self.args else self.pred
+        object.__setattr__(self, "_text", text)
+
+    def __hash__(self) -> int:
+        return self._hash
 
     @property
     def arity(self) -> int:
@@ -62,10 +77,15 @@ class Atom:
         return not any(True for _ in variables_of(self))
 
     def __str__(self) -> str:
-        inner = ",".join(str(a) for a in self.args)
-        if not self.pred:
-            return f"({inner},)" if len(self.args) == 1 else f"({inner})"
-        return f"{self.pred}({inner})" if self.args else self.pred
+        return self._text
+
+    def __getstate__(self):
+        return (self.pred, self.args)
+
+    def __setstate__(self, state) -> None:
+        object.__setattr__(self, "pred", state[0])
+        object.__setattr__(self, "args", state[1])
+        self.__post_init__()
 
 
 Term = Union[Var, Const, Atom]
