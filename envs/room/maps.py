@@ -90,8 +90,8 @@ class RoomMap:
         return "\n".join(self.grid) + "\n"
 
 
-def load_map(source: Union[str, Path]) -> RoomMap:
-    """A built-in map by name (``train``, ``test1``, ``test2``) or a map file by path."""
+def load_map(source: Union[str, Path, RoomMap]) -> RoomMap:
+    """A built-in map by name (``train``, ``test1``, ``test2``), a map file by path, or a RoomMap as it is."""
     if isinstance(source, RoomMap):
         return source
     text_source = str(source)
