@@ -65,6 +65,9 @@ class RoomEnv(gym.Env):
     The current room is the last room whose 3×3 interior the robot stood in; on a corridor cell
     the robot is still in it (the corridor lies on the block's edge).
 
+    ``info`` from ``reset`` and ``step``: ``"goal"``, the task's goal atom as text, and ``"room"``,
+    the current room.
+
     ## Rewards
 
     −1 for every step; +100 more on the step that enters the target room.

@@ -24,6 +24,7 @@ import numpy as np
 from hilp.logic.transitions import Transition
 
 from .env import RoomEnv
+from .maps import RoomMap
 from .oracle import OraclePolicy
 from .subtask import DEFAULT_BUDGET, run_subtask
 
@@ -48,7 +49,7 @@ def choose_subgoal(env: RoomEnv, rng: np.random.Generator) -> int:
 
 
 def record(
-    source: Union[str, Path],
+    source: Union[str, Path, RoomMap],
     episodes: int = 20,
     seed: int = 0,
     noise: float = 0.0,
@@ -58,7 +59,7 @@ def record(
     max_subgoals: int = MAX_SUBGOALS,
     budget: int = DEFAULT_BUDGET,
 ) -> Iterator[Transition]:
-    """Transitions of ``episodes`` explorer episodes on a map (a built-in name or a path); seeded.
+    """Transitions of ``episodes`` explorer episodes on a map (a built-in name, a path or a RoomMap); seeded.
 
     Each transition carries ``episode``, ``reward``, ``steps`` and ``env="room:<map name>"``;
     ``on_episode()`` is called after each episode. The map is loaded (and validated) before the
