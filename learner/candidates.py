@@ -1,0 +1,105 @@
+"""Candidate clauses by refinement, driven by the examples (the paper's Appendix A).
+
+Search starts from the most general clause of a target (:meth:`Refiner.roots_for`) and refines, level
+by level, only the clauses that derive negatives — and, among those, the ``beam`` most precise ones.
+Each safe clause that derives at least one positive (of the *focus*, when one is given) is kept as a
+candidate *beside* its refinements, so a right clause that a few noisy labels make look wrong stays
+among the candidates and the weights, trained on all the data, decide. Search goes as deep as
+``max_body`` allows, so long bodies are found where one step does not separate the examples.
+
+Unsafe clauses on the way (a head variable not yet bound, as in ``e(Y) :- g(X).``) are refined but
+never candidates; of their refinements only those that bind more of the head are followed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterable, Optional, Sequence
+
+import numpy as np
+
+from hilp.logic.refinement import Refiner, body_length
+from hilp.logic.terms import Clause, variables_of
+
+from .coverage import Examples, cover
+
+
+@dataclass(frozen=True)
+class SearchSettings:
+    beam: int = 8  # inconsistent clauses refined per level
+    keep: int = 24  # consistent clauses kept per level (most positives first)
+
+
+@dataclass
+class Candidate:
+    clause: Clause
+    ids: np.ndarray  # examples derived (on the worlds searched)
+
+
+def precision(p: float, n: float) -> float:
+    """Laplace-corrected precision: prefers clauses that cover more at equal ratios."""
+    return (p + 1.0) / (p + n + 2.0)
+
+
+def unbound_head_vars(c: Clause) -> int:
+    bound = {v for a in c.body_atoms() for v in variables_of(a)}
+    return sum(1 for v in set(variables_of(c.head)) if v not in bound)
+
+
+def search(
+    refiner: Refiner,
+    roots: Sequence[Clause],
+    examples: Examples,
+    worlds: Sequence[int],
+    settings: SearchSettings = SearchSettings(),
+    focus: Optional[np.ndarray] = None,
+    seen: Optional[set] = None,
+) -> list[Candidate]:
+    """Candidates reachable from ``roots``, refined where they derive negatives.
+
+    ``focus``: ids of the positives that matter (the unexplained ones); by default all positives.
+    ``seen``: texts of clauses already generated (updated), so that repeated searches add only new ones.
+    """
+    seen = set() if seen is None else seen
+    frontier = [c for c in roots]
+    found: list[Candidate] = []
+    while frontier:
+        safe = [c for c in frontier if c.is_safe()]
+        coverage = cover(examples, safe, worlds)
+        labels, weights = examples.labels(), examples.weights()
+        wanted = np.zeros(len(labels), dtype=bool)
+        if focus is None:
+            wanted[labels == 1] = True
+        else:
+            wanted[focus] = True
+        consistent, parents = [], []
+        for c, ids in zip(safe, coverage):
+            p = float(weights[ids[wanted[ids]]].sum())
+            if p <= 0:
+                continue
+            n = float(weights[ids[labels[ids] == 0]].sum())
+            entry = (-precision(p, n), -p, len(c.body), str(c))
+            (parents if n > 0 else consistent).append((entry, Candidate(c, ids)))
+        consistent.sort(key=lambda e: e[0])
+        parents.sort(key=lambda e: e[0])
+        found.extend(cand for _, cand in consistent[: settings.keep])
+        chosen = [cand.clause for _, cand in parents[: settings.beam]]
+        found.extend(cand for _, cand in parents[: settings.beam])
+        unsafe = sorted((c for c in frontier if not c.is_safe()), key=str)[: settings.beam]
+        frontier = _children(refiner, chosen + unsafe, seen)
+    return found
+
+
+def _children(refiner: Refiner, parents: Iterable[Clause], seen: set) -> list[Clause]:
+    out = []
+    for parent in parents:
+        unbound = unbound_head_vars(parent)
+        for r in refiner.refine(parent):
+            key = str(r)
+            if key in seen:
+                continue
+            if not r.is_safe() and unbound_head_vars(r) >= unbound:
+                continue  # follow unsafe clauses only while they bind more of the head
+            seen.add(key)
+            out.append(r)
+    return sorted(out, key=lambda c: (body_length(c), str(c)))

@@ -1,0 +1,89 @@
+"""Which labelled examples each candidate clause derives, from one clingo grounding.
+
+An *example* is a (world, head atom) pair of a task with a label: positive, or negative (closed
+world: every head atom a candidate derives that is neither a positive nor don't care). Examples get
+stable integer ids as they are met; a clause's coverage is the sorted array of the ids it derives.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from hilp.logic.grounding import ground_clauses
+from hilp.logic.terms import Clause
+
+from .examples import Task
+
+CHUNK = 4000  # worlds per clingo grounding: bounds clingo's memory on long logs
+
+
+class Examples:
+    """The labelled examples of one task, numbered as they are met."""
+
+    def __init__(self, task: Task):
+        self.task = task
+        self._ids: dict = {}
+        self.world: list[int] = []
+        self.label: list[int] = []
+        self._registered = 0
+        self.sync()
+
+    def sync(self) -> None:
+        """Number the positives of worlds added to the task since the last call."""
+        t = self.task
+        for w in range(self._registered, len(t)):
+            for a in sorted(t.positives[w], key=str):
+                self._new(w, a, 1)
+        self._registered = len(t)
+
+    def _new(self, w: int, a, label: int) -> int:
+        i = self._ids[(w, a)] = len(self.label)
+        self.world.append(w)
+        self.label.append(label)
+        return i
+
+    def lookup(self, w: int, a) -> int:
+        """The id of (world, head atom); a new negative if unseen; -1 when it is don't care."""
+        i = self._ids.get((w, a))
+        if i is not None:
+            return i
+        if a in self.task.ignored[w]:
+            return -1
+        return self._new(w, a, 0)
+
+    def __len__(self) -> int:
+        return len(self.label)
+
+    def labels(self) -> np.ndarray:
+        return np.asarray(self.label, dtype=np.int8)
+
+    def weights(self) -> np.ndarray:
+        return self.task.weight_array()[np.asarray(self.world, dtype=np.int64)] if self.world else np.zeros(0)
+
+    def positive_ids(self) -> np.ndarray:
+        return np.flatnonzero(self.labels() == 1)
+
+
+def cover(examples: Examples, clauses: Sequence[Clause], worlds: Sequence[int]) -> list[np.ndarray]:
+    """Per clause, the sorted ids of the examples it derives in the given worlds of the task."""
+    out: list[list[np.ndarray]] = [[] for _ in clauses]
+    if not clauses or len(worlds) == 0:
+        return [np.zeros(0, dtype=np.int64) for _ in clauses]
+    task = examples.task
+    for start in range(0, len(worlds), CHUNK):
+        chunk = np.asarray(worlds[start : start + CHUNK], dtype=np.int64)
+        g = ground_clauses(clauses, [task.worlds[w] for w in chunk])
+        n_atoms = max(len(g.atoms), 1)
+        keys = [np.unique(cg.world * n_atoms + cg.head) for cg in g.clauses]
+        every = np.unique(np.concatenate(keys)) if keys else np.zeros(0, dtype=np.int64)
+        ids = np.fromiter(
+            (examples.lookup(int(chunk[k // n_atoms]), g.atoms[k % n_atoms]) for k in every.tolist()),
+            dtype=np.int64,
+            count=len(every),
+        )
+        for i, k in enumerate(keys):
+            found = ids[np.searchsorted(every, k)]
+            out[i].append(found[found >= 0])
+    return [np.unique(np.concatenate(parts)) for parts in out]

@@ -1,0 +1,133 @@
+"""From trained slot weights to a crisp program a person would write.
+
+- Candidates that derive exactly the same examples are one column for the weights; the column is
+  shown as its simplest clause (:func:`simplicity`): the shortest body, then the fewest variables
+  that occur in one literal only, then the fewest comparisons and variables, then the text.
+- Each slot contributes its argmax clause unless that is ⊥ (the clause that derives nothing).
+- Clauses that change no prediction on the data are dropped, smallest first: those that fire on
+  nothing, duplicates, clauses subsumed by another, and any whose examples the others cover.
+- Each clause is commented with its weight and its coverage (positives covered / negatives
+  wrongly covered, counted in transitions).
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass
+
+import numpy as np
+
+from hilp.logic.refinement import body_length
+from hilp.logic.terms import Clause, Comparison, variables_of
+
+
+def simplicity(c: Clause) -> tuple:
+    """Order of preference between clauses that derive the same examples (smaller is simpler)."""
+    counts = Counter(variables_of(c.head))
+    for a in c.body_atoms():
+        counts.update(variables_of(a))
+    singletons = sum(1 for n in counts.values() if n == 1)  # variables of one literal only
+    comparisons = sum(1 for b in c.body if isinstance(b, Comparison))
+    return (body_length(c), singletons, comparisons, len(counts), str(c))
+
+
+def distinct_columns(matrix: np.ndarray, clauses: list[Clause]) -> list[int]:
+    """Column indices, one per distinct column (the simplest clause of each), in column order."""
+    if matrix.shape[1] == 0:
+        return []
+    packed = np.packbits(matrix.astype(bool), axis=0)
+    keys = np.ascontiguousarray(packed.T).view(np.dtype((np.void, packed.shape[0]))).ravel()
+    best: dict = {}
+    for j, k in enumerate(keys.tolist()):
+        if not matrix[:, j].any():
+            continue  # fires on nothing
+        if k not in best or simplicity(clauses[j]) < simplicity(clauses[best[k]]):
+            best[k] = j
+    return sorted(best.values())
+
+
+@dataclass
+class Chosen:
+    clause: Clause
+    weight: float
+    positives: float  # weighted positives it derives
+    negatives: float  # weighted negatives it derives
+    column: int
+
+
+def crisp_errors(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, columns: list[int]) -> float:
+    fired = matrix[:, columns].any(axis=1) if columns else np.zeros(len(labels), dtype=bool)
+    return float(weights[fired != (labels == 1)].sum())
+
+
+def extract(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, clauses: list[Clause], slot_weights: np.ndarray) -> list[Chosen]:
+    """The crisp program: argmax per slot, then clauses that change nothing on the data dropped."""
+    n_cand = len(clauses)
+    picks: dict[int, float] = {}
+    for row in slot_weights:
+        j = int(np.argmax(row))
+        if j < n_cand and matrix[:, j].any():
+            picks[j] = max(picks.get(j, 0.0), float(row[j]))
+    columns = sorted(picks)
+    base = crisp_errors(matrix, labels, weights, columns)
+    pos, neg = labels == 1, labels == 0
+
+    def size(j: int) -> tuple:
+        return (float(weights[matrix[:, j]].sum()), simplicity(clauses[j]))
+
+    columns = prune(matrix, labels, weights, columns, size)
+    columns = polish(matrix, labels, weights, clauses, columns, size)
+    out = []
+    for j in columns:
+        fired = matrix[:, j]
+        out.append(Chosen(clauses[j], picks.get(j, 0.0), float(weights[fired & pos].sum()), float(weights[fired & neg].sum()), j))
+    out.sort(key=lambda ch: (-ch.positives, simplicity(ch.clause)))
+    return out
+
+
+def prune(matrix, labels, weights, columns: list[int], size) -> list[int]:
+    """Drop, smallest first, every clause whose removal does not add a crisp error."""
+    base = crisp_errors(matrix, labels, weights, columns)
+    for j in sorted(columns, key=size):
+        rest = [k for k in columns if k != j]
+        if crisp_errors(matrix, labels, weights, rest) <= base + 1e-9:
+            columns = rest
+    return columns
+
+
+def polish(matrix, labels, weights, clauses: list[Clause], columns: list[int], size, rounds: int = 20) -> list[int]:
+    """Swap a clause for another candidate while that makes no more errors and a simpler program.
+
+    Weights that fit the data equally well may spread a rule over two specific clauses where one
+    general clause says the same; this local search on the crisp program finds the one clause.
+    """
+    def cost(cols: list[int]) -> tuple:
+        return (round(crisp_errors(matrix, labels, weights, cols), 9), len(cols), tuple(sorted(simplicity(clauses[j]) for j in cols)))
+
+    order = sorted(range(len(clauses)), key=lambda k: simplicity(clauses[k]))
+    best = cost(columns)
+    for _ in range(rounds):
+        improved = False
+        for j in list(columns):
+            for k in order:
+                if k in columns:
+                    continue
+                trial = prune(matrix, labels, weights, sorted([x for x in columns if x != j] + [k]), size)
+                c = cost(trial)
+                if c < best:
+                    columns, best, improved = trial, c, True
+                    break
+            if improved:
+                break
+        if not improved:
+            break
+    return columns
+
+
+def commented(ch: Chosen, total_positives: float) -> Clause:
+    text = f"weight {ch.weight:.2f}; covers {_n(ch.positives)}/{_n(total_positives)} positives, {_n(ch.negatives)} negatives"
+    return Clause(ch.clause.head, ch.clause.body, text)
+
+
+def _n(x: float) -> str:
+    return str(int(round(x)))

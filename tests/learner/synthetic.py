@@ -1,0 +1,152 @@
+"""Synthetic transition logs for learner tests and benchmarks: random worlds, known rules.
+
+Each generator draws random symbolic worlds and runs episodes whose dynamics are written here in
+Python, independently of the rule files; the tests hold each generator equal to its reference rule
+file (``hilp check`` scores 1.0 on noise-free logs), so "recover the rules that produced the data"
+is an honest test. ``noise`` records that fraction of would-be successful transitions as failures
+(the robot stays where it is), as ``hilp record --noise`` does.
+"""
+
+from __future__ import annotations
+
+import random
+from pathlib import Path
+
+from hilp.logic.terms import atom
+from hilp.logic.transitions import Transition
+
+DATA = Path(__file__).resolve().parent / "data"
+COLOURS = ("red", "green", "blue", "yellow")
+
+
+# -- room: random graphs of rooms with coloured locks and keys ---------------------------------------
+def room_world(rng: random.Random) -> dict:
+    n = rng.randint(5, 9)
+    rooms = list(range(1, n + 1))
+    edges = {}
+    for r in rooms[1:]:  # a random spanning tree, then a few extra edges
+        edges[tuple(sorted((r, rng.randint(1, r - 1))))] = None
+    for _ in range(rng.randint(0, n // 2)):
+        a, b = rng.sample(rooms, 2)
+        edges.setdefault(tuple(sorted((a, b))), None)
+    for e in edges:
+        edges[e] = rng.choice(COLOURS) if rng.random() < 0.4 else None
+    keys = {r: rng.choice(COLOURS) for r in rooms if rng.random() < 0.4}
+    return {"rooms": rooms, "edges": edges, "keys": keys}
+
+
+def _room_observed(world: dict, visited: set) -> set:
+    out = set()
+    for (a, b), colour in world["edges"].items():
+        if a in visited or b in visited:
+            if colour is None:
+                out |= {atom("connect", a, b), atom("connect", b, a)}
+            else:
+                out |= {atom("lock", a, b, colour), atom("lock", b, a, colour)}
+    for r, colour in world["keys"].items():
+        if r in visited:
+            out.add(atom("room_has_key_color", r, colour))
+    return out
+
+
+def _room_state(world: dict, room: int, visited: set, key) -> frozenset:
+    s = {atom("reach_room", room)} | {atom("visited", v) for v in visited} | _room_observed(world, visited)
+    if key:
+        s.add(atom("has_key_color", key))
+    return frozenset(s)
+
+
+def room_log(n: int, seed: int = 0, noise: float = 0.0, steps: int = 20) -> list[Transition]:
+    rng = random.Random(seed)
+    out: list[Transition] = []
+    episode = 0
+    while len(out) < n:
+        world = room_world(rng)
+        room, visited, key = 1, {1}, None
+        for _ in range(steps):
+            near = sorted({b for a, b in world["edges"] if a == room} | {a for a, b in world["edges"] if b == room})
+            target = rng.choice(near) if rng.random() < 0.8 else rng.choice(world["rooms"])
+            edge = tuple(sorted((room, target)))
+            ok = edge in world["edges"] and (world["edges"][edge] is None or world["edges"][edge] == key)
+            if ok and rng.random() < noise:
+                ok = False
+            before = _room_state(world, room, visited, key)
+            if ok:
+                room = target
+                visited = visited | {room}
+                key = world["keys"].get(room, key)
+            after = _room_state(world, room, visited, key)
+            out.append(Transition(before, atom("reach_room", target), after, ok, episode=episode, env="room:synthetic"))
+            if len(out) == n:
+                break
+        episode += 1
+    return out
+
+
+# -- robot navigation: coloured circles, reachability, colour-order constraints ---------------------
+NAV_COLOURS = ("red", "yellow", "grey", "black", "green", "blue")
+NEEDS = {"yellow": "red", "black": "grey"}
+
+
+def nav_log(n: int, seed: int = 0, noise: float = 0.0, steps: int = 10) -> list[Transition]:
+    rng = random.Random(seed)
+    out: list[Transition] = []
+    episode = 0
+    while len(out) < n:
+        objs = list(range(1, rng.randint(4, 7) + 1))
+        colour = {o: rng.choice(NAV_COLOURS) for o in objs}
+        places = ["start"] + objs
+        reach = {(a, b) for a in places for b in objs if a != b and rng.random() < 0.6}
+        props = {atom(f"is_{c}", o) for o, c in colour.items()} | {atom("connect", a, b) for a, b in reach}
+        at, seen = "start", set()
+        for _ in range(steps):
+            target = rng.choice(objs)
+            c = colour[target]
+            ok = (at, target) in reach and (c not in NEEDS or NEEDS[c] in seen)
+            if ok and rng.random() < noise:
+                ok = False
+            before = frozenset(props | {atom("achieve_obj", at)} | {atom(f"visited_{v}") for v in seen})
+            if ok:
+                at = target
+                seen = seen | {c}
+            after = frozenset(props | {atom("achieve_obj", at)} | {atom(f"visited_{v}") for v in seen})
+            out.append(Transition(before, atom("achieve_obj", target), after, ok, episode=episode, env="robot_nav:synthetic"))
+            if len(out) == n:
+                break
+        episode += 1
+    return out
+
+
+# -- chain: a precondition of five body literals -----------------------------------------------------
+def chain_log(n: int, seed: int = 0, noise: float = 0.0, steps: int = 12) -> list[Transition]:
+    rng = random.Random(seed)
+    out: list[Transition] = []
+    episode = 0
+    while len(out) < n:
+        nodes = list(range(1, rng.randint(5, 8) + 1))
+        link = {(a, b) for a in nodes for b in nodes if a != b and rng.random() < 0.5}
+        tall = {a for a in nodes if rng.random() < 0.6}
+        near = {(a, b) for a in nodes for b in nodes if rng.random() < 0.25}
+        lit = {a for a in nodes if rng.random() < 0.4}
+        props = (
+            {atom("link", a, b) for a, b in link}
+            | {atom("tall", a) for a in tall}
+            | {atom("near", a, b) for a, b in near}
+            | {atom("lit", a) for a in lit}
+        )
+        at, seen = nodes[0], {nodes[0]}
+        for _ in range(steps):
+            target = rng.choice(nodes)
+            ok = (at, target) in link and target in tall and any((target, z) in near and z in lit for z in nodes)
+            if ok and rng.random() < noise:
+                ok = False
+            before = frozenset(props | {atom("at", at)} | {atom("seen", s) for s in seen})
+            if ok:
+                at = target
+                seen = seen | {target}
+            after = frozenset(props | {atom("at", at)} | {atom("seen", s) for s in seen})
+            out.append(Transition(before, atom("at", target), after, ok, episode=episode, env="chain:synthetic"))
+            if len(out) == n:
+                break
+        episode += 1
+    return out
