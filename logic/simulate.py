@@ -75,6 +75,10 @@ class Simulator:
         derived = self._solve_part(EFFECT, eff_facts) if subgoal in subgoals else ()
         return self._predict(state, subgoal, subgoals, derived)
 
+    def part_model(self, part: str, facts: Iterable[Atom]) -> list[Atom]:
+        """Every atom true when ``part`` is grounded by name over ``facts`` (facts included)."""
+        return self._solve_part(part, frozenset(facts))
+
     def _solve_part(self, part: str, facts: frozenset) -> list[Atom]:
         sources = [("base", encode.facts(facts)), ("base", self._text)]
         return asp.solve_atoms(sources, ["base", part], origin=self.rules.path, scripts=bool(self.rules.scripts))
