@@ -111,6 +111,7 @@ hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as ato
         self._visited: frozenset = frozenset()
         self._at = 0
         self._inside = np.zeros(self.n, dtype=bool)
+        self._slack = 0.0
         self._acc = (0.0, 0.0)
         self.steps = 0
 
@@ -125,7 +126,8 @@ hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as ato
         self.body.place(float(x), float(y), self.placement.heading)
         self._visited = frozenset()
         self._at = 0
-        self._inside = self.sensors.distances(self.body.x, self.body.y) < self.layout.circle_radius
+        self._inside = np.zeros(self.n, dtype=bool)
+        self._check_circles()  # the start is clear of every circle: no visit
         self._acc = (0.0, 0.0)
         self.steps = 0
         return self._get_obs(), self._get_info(None)
@@ -155,19 +157,31 @@ hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as ato
         inv = 1.0 / self.params.dt
         self._acc = ((body.vx - vx) * inv, (body.vy - vy) * inv)
         self.steps += 1
-        inside = self.sensors.distances(body.x, body.y) < self.layout.circle_radius
-        visit = None
-        entered = inside & ~self._inside
-        self._inside = inside
-        if entered.any():
-            for i in np.flatnonzero(entered):
-                colour = self.layout.circles[i]
-                if self.layout.counts(colour, self._visited):
-                    self._visited = self._visited | {colour}
-                    self._at = visit = int(i) + 1
+        # No circle can be entered or left before the robot has moved ``_slack`` metres (an L1
+        # bound on its path, using the speeds before and after the step): skip the check till then.
+        self._slack -= (abs(vx) + abs(vy) + abs(body.vx) + abs(body.vy)) * self.params.dt
+        if self._slack > 0.0:
+            return self.step_reward, False, None
+        visit = self._check_circles()
         if visit is not None and self._visited >= self._colours_needed:
             return self.success_reward, True, visit
         return self.step_reward, False, visit
+
+    def _check_circles(self) -> Optional[int]:
+        """Update which circles hold the robot's centre; returns the circle visited now, if any."""
+        dist = self.sensors.distances(self.body.x, self.body.y)
+        radius = self.layout.circle_radius
+        inside = dist < radius
+        entered = inside & ~self._inside
+        self._inside = inside
+        self._slack = 0.0 if inside.any() else float(dist.min()) - radius - 1e-3
+        visit = None
+        for i in np.flatnonzero(entered):
+            colour = self.layout.circles[i]
+            if self.layout.counts(colour, self._visited):
+                self._visited = self._visited | {colour}
+                self._at = visit = int(i) + 1
+        return visit
 
     # -- symbolic interface ----------------------------------------------------------------------
 
@@ -211,12 +225,22 @@ hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as ato
     # -- saving and restoring the world (subtask trials) ---------------------------------------
 
     def snapshot(self) -> tuple:
-        return (self.body.snapshot(), self._visited, self._at, self._inside.copy(), self._acc, self.steps)
+        return (self.body.snapshot(), self._visited, self._at, self._inside.copy(), self._slack, self._acc, self.steps)
 
     def restore(self, snap: tuple) -> None:
-        body, self._visited, self._at, inside, self._acc, self.steps = snap
+        body, self._visited, self._at, inside, self._slack, self._acc, self.steps = snap
         self._inside = inside.copy()
         self.body.restore(body)
+
+    def teleport(self, x: float, y: float, angle: float) -> None:
+        """Put the robot at rest at (x, y) facing ``angle``; entering a circle by teleport is no visit."""
+        self.body.place(x, y, angle)
+        self._check_circles_quietly()
+
+    def _check_circles_quietly(self) -> None:
+        dist = self.sensors.distances(self.body.x, self.body.y)
+        self._inside = dist < self.layout.circle_radius
+        self._slack = 0.0 if self._inside.any() else float(dist.min()) - self.layout.circle_radius - 1e-3
 
     # -- helpers ---------------------------------------------------------------------------------
 

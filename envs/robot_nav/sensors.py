@@ -41,40 +41,39 @@ LIDAR_SIZE = BINS * (len(COLOURS) + 1)
 
 
 class Sensors:
-    """Reads the world for one layout; :meth:`set_circles` at each reset."""
+    """Reads the world for one layout; :meth:`set_circles` at each reset.
+
+    Positions are complex numbers inside: rotating into the body frame is one multiplication.
+    """
 
     def __init__(self, circle_colours: tuple, width: float, height: float):
         self.width, self.height = width, height
         self._channel = np.array([COLOURS.index(c) * BINS for c in circle_colours], dtype=np.intp)
-        self._cos, self._sin = np.cos(_RAY), np.sin(_RAY)
-        self.cx = np.zeros(len(circle_colours))
-        self.cy = np.zeros(len(circle_colours))
+        self._rays = np.exp(1j * _RAY)
+        self._centres = np.zeros(len(circle_colours), dtype=complex)
 
     def set_circles(self, centres: np.ndarray) -> None:
-        self.cx = np.ascontiguousarray(centres[:, 0], dtype=float)
-        self.cy = np.ascontiguousarray(centres[:, 1], dtype=float)
+        self._centres = np.asarray(centres[:, 0], dtype=float) + 1j * np.asarray(centres[:, 1], dtype=float)
 
     def distances(self, x: float, y: float) -> np.ndarray:
         """Distance from (x, y) to every circle centre."""
-        return np.hypot(self.cx - x, self.cy - y)
+        return np.abs(self._centres - complex(x, y))
 
     def observe(self, x: float, y: float, angle: float, body_vel: tuple, body_acc: tuple, omega: float) -> np.ndarray:
         out = np.zeros(OBS_SIZE, dtype=np.float32)
-        dx, dy = self.cx - x, self.cy - y
-        dist = np.hypot(dx, dy)
-        bearing = (np.arctan2(dy, dx) - angle) % (2 * math.pi)
-        slot = self._channel + np.minimum((bearing * (1 / _BIN)).astype(np.intp), BINS - 1)
-        np.maximum.at(out, slot, np.exp(-GAIN * dist))  # the nearest circle of a bin wins
-        out[LIDAR_SIZE - BINS : LIDAR_SIZE] = self._wall_lidar(x, y, angle)
         c, s = math.cos(angle), math.sin(angle)
+        rel = (self._centres - complex(x, y)) * complex(c, -s)  # circle centres in the body frame
+        dist = np.abs(rel)
+        bearing = np.angle(rel) * (1 / _BIN) + BINS  # in bins, [BINS/2, 3 BINS/2]: truncation floors
+        slot = self._channel + bearing.astype(np.intp) % BINS
+        np.maximum.at(out, slot, np.exp(-GAIN * dist))  # the nearest circle of a bin wins
+        out[LIDAR_SIZE - BINS : LIDAR_SIZE] = self._wall_lidar(x, y, complex(c, s))
         out[LIDAR_SIZE : LIDAR_SIZE + 7] = (body_acc[0], body_acc[1], body_vel[0], body_vel[1], omega, c, -s)
         return out
 
-    def _wall_lidar(self, x: float, y: float, angle: float) -> np.ndarray:
-        c, s = math.cos(angle), math.sin(angle)
-        ux = c * self._cos - s * self._sin
-        uy = s * self._cos + c * self._sin
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tx = np.where(ux > 0, (self.width - x) / ux, -x / ux)
-            ty = np.where(uy > 0, (self.height - y) / uy, -y / uy)
-        return np.exp(-GAIN * np.maximum(np.minimum(np.abs(tx), np.abs(ty)), 0.0))
+    def _wall_lidar(self, x: float, y: float, heading: complex) -> np.ndarray:
+        u = self._rays * heading  # ray directions in the arena frame
+        ux, uy = u.real, u.imag  # never exactly 0 in practice; a 0 gives inf, which min() drops
+        tx = ((ux > 0) * self.width - x) / ux
+        ty = ((uy > 0) * self.height - y) / uy
+        return np.exp(-GAIN * np.minimum(tx, ty))

@@ -126,7 +126,7 @@ def test_circle_lidar_points_at_the_circle():
     env = RobotNavEnv("train")
     env.reset(seed=0)
     cx, cy = env.placement.centres[0]  # red
-    env.body.place(cx - 2.0, cy, 0.0)  # two metres west of it, facing east
+    env.teleport(cx - 2.0, cy, 0.0)  # two metres west of it, facing east
     red = env._get_obs()[OBS_SLICES["lidar_red"]]
     assert red.argmax() in (0, 15) and np.isclose(red.max(), np.exp(-0.5 * 2.0), atol=1e-5)
 
@@ -134,7 +134,7 @@ def test_circle_lidar_points_at_the_circle():
 def test_robot_accelerates_coasts_and_stops():
     env = RobotNavEnv("train")
     env.reset(seed=0)
-    env.body.place(6.5, 6.5, 0.0)
+    env.teleport(6.5, 6.5, 0.0)
     for _ in range(40):
         env.step(np.array([1.0, 0.0], dtype=np.float32))
     assert 0.45 < env.body.vx < 0.51  # near top speed, east
@@ -146,7 +146,7 @@ def test_robot_accelerates_coasts_and_stops():
 def test_walls_stop_the_robot():
     env = RobotNavEnv("train")
     env.reset(seed=0)
-    env.body.place(1.0, 6.5, np.pi)  # facing the west wall
+    env.teleport(1.0, 6.5, np.pi)  # facing the west wall
     for _ in range(200):
         env.advance(np.array([1.0, 0.0]))
     assert env.params.radius - 0.02 < env.body.x < env.params.radius + 0.05

@@ -26,8 +26,7 @@ SIG = Signature.from_file(shipped("robot_nav", "signature.lp"))
 def drive_into(env, circle: int, steps: int = 40):
     """Put the robot 0.6 m before ``circle``'s centre, facing it, and drive straight in and through."""
     cx, cy = env.placement.centres[circle - 1]
-    env.body.place(cx - 0.6, cy, 0.0)
-    env._inside[:] = False
+    env.teleport(cx - 0.6, cy, 0.0)
     visits = []
     for _ in range(steps):
         _, terminated, visit = env.advance(np.array([1.0, 0.0]))
@@ -72,8 +71,7 @@ def test_a_visit_is_an_entry_not_a_stay():
     env.reset(seed=0)
     red = circle_of(env, "red")
     cx, cy = env.placement.centres[red - 1]
-    env.body.place(cx - 0.6, cy, 0.0)
-    env._inside[:] = False
+    env.teleport(cx - 0.6, cy, 0.0)
     visits = [env.advance(np.array([0.3, 0.0]))[2] for _ in range(60)]
     assert visits.count(red) == 1  # it stays inside for many steps but visits once
 
@@ -84,8 +82,7 @@ def test_visiting_every_colour_terminates_with_the_success_reward():
     rewards = []
     for colour in ("red", "grey", "yellow", "black"):
         cx, cy = env.placement.centres[circle_of(env, colour) - 1]
-        env.body.place(cx - 0.35, cy, 0.0)
-        env._inside[:] = False
+        env.teleport(cx - 0.35, cy, 0.0)
         for _ in range(10):
             reward, terminated, visit = env.advance(np.array([1.0, 0.0]))
             rewards.append(reward)
