@@ -42,11 +42,13 @@ class Grounding:
     clauses: list  # per clause: ClauseGrounding
 
 
-def ground_clauses(clauses: Sequence[Clause], worlds: Sequence[Iterable[Atom]], *, chain: bool = False) -> Grounding:
+def ground_clauses(clauses: Sequence[Clause], worlds: Sequence[Iterable[Atom]], *, chain: bool = False, heads_only: bool = False) -> Grounding:
     """Instances of every clause in every world, from one clingo grounding.
 
     With ``chain``, derived heads count as possibly true for other clauses' bodies (the supported
-    atoms of several deduction steps); otherwise bodies match the worlds' facts only.
+    atoms of several deduction steps); otherwise bodies match the worlds' facts only. With
+    ``heads_only``, only the distinct (world, head) pairs each clause derives come back (bodies of
+    length 0): what a learner over crisp facts needs, and far fewer symbols to read back.
     """
     for c in clauses:
         if any(isinstance(b, Literal) and not b.positive for b in c.body):
@@ -69,7 +71,7 @@ def ground_clauses(clauses: Sequence[Clause], worlds: Sequence[Iterable[Atom]], 
         world = list(world)
         facts.append(np.fromiter((intern(a) for a in world), dtype=np.int64, count=len(world)))
         chunks.append(encode.tagged_facts("ex", w, world))
-    chunks.append(_instance_rules(clauses, chain))
+    chunks.append(_instance_rules(clauses, chain, heads_only))
 
     symbols = asp.solve([("base", "".join(chunks))], ["base"], origin="<candidates>", shown=True)
     rows: list[list[tuple]] = [[] for _ in clauses]
@@ -85,14 +87,16 @@ def ground_clauses(clauses: Sequence[Clause], worlds: Sequence[Iterable[Atom]], 
             cache[sym] = i
         return i
 
-    for sym in symbols:
+    if heads_only:
+        _read_heads(symbols, rows, by_text, intern)
+    for sym in symbols if not heads_only else ():
         if sym.name != "inst":
             continue
         cid, world, head, body = sym.arguments
         rows[cid.number].append((world.number, lookup(head), tuple(lookup(b) for b in body.arguments)))
     out = []
     for c, r in zip(clauses, rows):
-        k = sum(1 for b in c.body if isinstance(b, Literal))
+        k = 0 if heads_only else sum(1 for b in c.body if isinstance(b, Literal))
         r.sort()
         out.append(
             ClauseGrounding(
@@ -104,7 +108,20 @@ def ground_clauses(clauses: Sequence[Clause], worlds: Sequence[Iterable[Atom]], 
     return Grounding(atoms, index, facts, out)
 
 
-def _instance_rules(clauses: Sequence[Clause], chain: bool) -> str:
+def _read_heads(symbols, rows: list, by_text: dict, intern) -> None:
+    """``hd(I,W,Head)`` symbols into rows, read from their text (one call into clingo per symbol)."""
+    for sym in symbols:
+        text = str(sym)
+        if not text.startswith("hd("):
+            continue
+        cid, world, head = text[3:-1].split(",", 2)
+        i = by_text.get(head)
+        if i is None:
+            i = intern(asp.parse_atom(head))
+        rows[int(cid)].append((int(world), i, ()))
+
+
+def _instance_rules(clauses: Sequence[Clause], chain: bool, heads_only: bool = False) -> str:
     w = encode.fresh_var(clauses)
     lines = []
     for i, c in enumerate(clauses):
@@ -116,4 +133,8 @@ def _instance_rules(clauses: Sequence[Clause], chain: bool) -> str:
         lines.append(str(Clause(head, tuple(body))))
     if chain:
         lines.append(str(Clause(encode.tag_atom("ex", w, Var("H")), (Literal(Atom("inst", (Var("I"), w, Var("H"), Var("B")))),))))
+    if heads_only:
+        inst = Atom("inst", (Var("I"), w, Var("H"), Var("B")))
+        lines.append(str(Clause(Atom("hd", (Var("I"), w, Var("H"))), (Literal(inst),))))
+        return "\n".join(lines) + "\n#show hd/3.\n"
     return "\n".join(lines) + "\n#show inst/4.\n"
