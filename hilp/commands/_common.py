@@ -26,6 +26,47 @@ def add_allow_scripts(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def add_rule_query(parser: argparse.ArgumentParser, subgoal_help: str, *, subgoal: bool = True) -> None:
+    """RULES, --state, and (for one-step commands) --subgoal and --observed; plus --signature and --allow-scripts."""
+    parser.add_argument("rules", metavar="RULES", help="rule file (.lp)")
+    parser.add_argument("--state", required=True, metavar="FACTS", help="the current state: ASP facts, or @file.lp")
+    if subgoal:
+        parser.add_argument("--subgoal", required=True, metavar="ATOM", help=subgoal_help)
+        parser.add_argument("--observed", metavar="FACTS", help="what is observed on arrival (properties of S'); default: the properties known in the state")
+    add_signature(parser)
+    add_allow_scripts(parser)
+
+
+def load_query(args) -> tuple:
+    """(signature, rules, state, subgoal, observed) from :func:`add_rule_query`'s arguments, all checked."""
+    from hilp.logic.asp import parse_atom
+    from hilp.logic.signature import SUBGOAL
+    from hilp.logic.transitions import check_state
+
+    sig, rules = load_domain(args.rules, args.signature, args.allow_scripts)
+    state = read_facts(args.state, "--state")
+    check_state(state, sig, "--state")
+    subgoal = observed = None
+    if getattr(args, "subgoal", None) is not None:
+        subgoal = parse_atom(args.subgoal, "--subgoal")
+        sig.check_atom(subgoal, "--subgoal", roles=(SUBGOAL,))
+    if getattr(args, "observed", None) is not None:
+        observed = read_facts(args.observed, "--observed")
+        for a in observed:
+            sig.check_atom(a, "--observed")
+    return sig, rules, state, subgoal, observed
+
+
+def env_source(args) -> str:
+    """The --map (room) or --layout (robot_nav) argument of an environment command."""
+    from hilp.logic.errors import HilpError
+
+    source = args.map if args.env == "room" else args.layout
+    if source is None:
+        raise HilpError(f"--env {args.env} needs --{'map' if args.env == 'room' else 'layout'}")
+    return source
+
+
 def load_domain(rules_path: str, signature: Optional[str], allow_scripts: bool = False) -> tuple[Signature, RuleFile]:
     sig = Signature.from_file(default_signature_path(rules_path, signature))
     return sig, load_rules(rules_path, sig, allow_scripts=allow_scripts)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hilp.commands._common import add_allow_scripts, add_signature, load_domain, read_facts
+from hilp.commands._common import add_rule_query, load_query, read_facts
 
 NAME = "plan"
 HELP = "find a shortest subgoal sequence to a goal with clingo"
@@ -21,24 +21,18 @@ examples:
 
 
 def add_arguments(p) -> None:
-    p.add_argument("rules", metavar="RULES", help="rule file (.lp)")
-    p.add_argument("--state", required=True, metavar="FACTS", help="the start state: ASP facts, or @file.lp")
+    add_rule_query(p, "", subgoal=False)
     p.add_argument("--goal", required=True, metavar="ATOM", help="atom(s) that must hold at the end, as facts: 'reach_room(16).' (several: a conjunction)")
     p.add_argument("--horizon", type=int, default=10, metavar="H", help="most steps to search (default 10)")
     p.add_argument("--quiet", action="store_true", help="print only the plan's subgoals, one per line")
-    add_signature(p)
-    add_allow_scripts(p)
 
 
 def run(args) -> int:
     from hilp.logic.errors import HilpError
     from hilp.logic.plan import plan
     from hilp.logic.terms import sorted_atoms
-    from hilp.logic.transitions import check_state
 
-    sig, rules = load_domain(args.rules, args.signature, args.allow_scripts)
-    state = read_facts(args.state, "--state")
-    check_state(state, sig, "--state")
+    sig, rules, state, _, _ = load_query(args)
     goal = read_facts(args.goal if args.goal.rstrip().endswith(".") or args.goal.startswith("@") else args.goal + ".", "--goal")
     for a in goal:
         sig.check_atom(a, "--goal")

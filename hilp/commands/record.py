@@ -6,7 +6,7 @@ import importlib
 
 from tqdm import tqdm
 
-from hilp.commands._common import ENVS
+from hilp.commands._common import ENVS, env_source
 from hilp.logic.transitions import write_log
 
 NAME = "record"
@@ -35,9 +35,7 @@ def add_arguments(p) -> None:
 def run(args) -> int:
     from hilp.logic.errors import HilpError
 
-    source = args.map if args.env == "room" else args.layout
-    if source is None:
-        raise HilpError(f"--env {args.env} needs --{'map' if args.env == 'room' else 'layout'}")
+    source = env_source(args)
     if not 0.0 <= args.noise < 1.0:
         raise HilpError(f"--noise must lie in [0, 1), got {args.noise}")
     if args.episodes < 1:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import importlib
 
-from hilp.commands._common import ENVS
+from hilp.commands._common import ENVS, env_source
 
 NAME = "render"
 HELP = "draw a map or layout as a PNG picture"
@@ -29,9 +29,7 @@ def add_arguments(p) -> None:
 def run(args) -> int:
     from hilp.logic.errors import HilpError
 
-    source = args.map if args.env == "room" else args.layout
-    if source is None:
-        raise HilpError(f"--env {args.env} needs --{'map' if args.env == 'room' else 'layout'}")
+    source = env_source(args)
     renderer = importlib.import_module(f"hilp.envs.{args.env}.render")
     renderer.render_png(source, args.output, seed=args.seed)
     print(f"wrote {args.output}")

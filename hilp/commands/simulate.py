@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hilp.commands._common import add_allow_scripts, add_signature, load_domain, read_facts
+from hilp.commands._common import add_rule_query, load_query
 
 NAME = "simulate"
 HELP = "predict success and next state of one subgoal attempt"
@@ -18,31 +18,14 @@ examples:
 
 
 def add_arguments(p) -> None:
-    p.add_argument("rules", metavar="RULES", help="rule file (.lp)")
-    p.add_argument("--state", required=True, metavar="FACTS", help="the current state: ASP facts, or @file.lp")
-    p.add_argument("--subgoal", required=True, metavar="ATOM", help="the subgoal to attempt, e.g. reach_room(2)")
-    p.add_argument("--observed", metavar="FACTS", help="what is observed on arrival (properties of S'); default: the properties known in the state")
-    add_signature(p)
-    add_allow_scripts(p)
+    add_rule_query(p, "the subgoal to attempt, e.g. reach_room(2)")
 
 
 def run(args) -> int:
-    from hilp.logic.asp import parse_atom
-    from hilp.logic.signature import SUBGOAL
     from hilp.logic.simulate import Simulator
     from hilp.logic.terms import sorted_atoms
-    from hilp.logic.transitions import check_state
 
-    sig, rules = load_domain(args.rules, args.signature, args.allow_scripts)
-    state = read_facts(args.state, "--state")
-    check_state(state, sig, "--state")
-    subgoal = parse_atom(args.subgoal, "--subgoal")
-    sig.check_atom(subgoal, "--subgoal", roles=(SUBGOAL,))
-    observed = None
-    if args.observed is not None:
-        observed = read_facts(args.observed, "--observed")
-        for a in observed:
-            sig.check_atom(a, "--observed")
+    sig, rules, state, subgoal, observed = load_query(args)
     p = Simulator(rules, sig).simulate(state, subgoal, observed)
     print(f"success: {'yes' if p.success else 'no'}")
     if p.wrong_subgoals:
