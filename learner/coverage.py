@@ -74,7 +74,7 @@ def cover(examples: Examples, clauses: Sequence[Clause], worlds: Sequence[int]) 
     task = examples.task
     for start in range(0, len(worlds), CHUNK):
         chunk = np.asarray(worlds[start : start + CHUNK], dtype=np.int64)
-        g = ground_clauses(clauses, [task.worlds[w] for w in chunk])
+        g = ground_clauses(clauses, [task.worlds[w] for w in chunk], heads_only=True)
         n_atoms = max(len(g.atoms), 1)
         keys = [np.unique(cg.world * n_atoms + cg.head) for cg in g.clauses]
         every = np.unique(np.concatenate(keys)) if keys else np.zeros(0, dtype=np.int64)

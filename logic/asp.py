@@ -80,13 +80,21 @@ class _Logger:
 
 
 def solve(
-    sources: Sequence[tuple[str, str]], parts: Iterable[str], *, origin: str = "<program>", shown: bool = False, scripts: bool = False
-) -> list[clingo.Symbol]:
-    """Ground ``parts`` of the program made of ``sources`` (``(part, text)`` pairs), return the model.
+    sources: Sequence[tuple[str, str]],
+    parts: Iterable[str],
+    *,
+    origin: str = "<program>",
+    shown: bool = False,
+    scripts: bool = False,
+    none_if_unsat: bool = False,
+):
+    """Ground ``parts`` of the program made of ``sources`` (``(part, text)`` pairs); the first model.
 
-    The programs hilp grounds are stratified, so there is exactly one answer set; an unsatisfiable
-    program yields ``[]``. With ``shown``, only the atoms the program's ``#show`` statements select.
-    ``scripts`` enables clingo's Python scripting: only for rule files the user allowed to run code.
+    The programs hilp simulates with are stratified, so there is exactly one answer set; planning
+    programs have many, and the first found (deterministic for a given program) is returned. An
+    unsatisfiable program yields ``[]``, or None with ``none_if_unsat``. With ``shown``, only the
+    atoms and terms the program's ``#show`` statements select. ``scripts`` enables clingo's Python
+    scripting: only for rule files the user allowed to run code.
     """
     if scripts:
         _enable_python()
@@ -100,11 +108,16 @@ def solve(
         detail = "; ".join(logger.errors) or str(err).split("error:", 1)[-1].strip() or "clingo could not ground the program"
         raise InputError(origin, detail) from None
     symbols: list[clingo.Symbol] = []
+    found = []
 
-    def on_model(model: clingo.Model) -> None:
+    def on_model(model: clingo.Model) -> bool:
         symbols.extend(model.symbols(shown=True) if shown else model.symbols(atoms=True))
+        found.append(True)
+        return False  # the first model is the answer
 
     ctl.solve(on_model=on_model)
+    if none_if_unsat and not found:
+        return None
     return symbols
 
 

@@ -27,8 +27,6 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> int:
-    from hilp.logic.errors import HilpError
-
     source = env_source(args)
     renderer = importlib.import_module(f"hilp.envs.{args.env}.render")
     renderer.render_png(source, args.output, seed=args.seed)
