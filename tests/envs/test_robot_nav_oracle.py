@@ -64,7 +64,7 @@ def check_episode(env, rng) -> tuple:
     return tuple(seen)
 
 
-@pytest.mark.parametrize("name, episodes", [("train", 6), ("test1", 2), ("test2", 3)])
+@pytest.mark.parametrize("name, episodes", [("train", 20), ("test1", 6), ("test2", 8)])
 def test_oracle_arrives_within_budget_exactly_where_connect_holds(name, episodes):
     env = RobotNavEnv(name)
     env.reset(seed=11)
