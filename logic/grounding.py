@@ -129,12 +129,11 @@ def _instance_rules(clauses: Sequence[Clause], chain: bool, heads_only: bool = F
         body: list = [Literal(Atom(encode.WORLD, (w,)))]
         body += [Literal(encode.tag_atom("ex", w, a)) for a in body_atoms]
         body += [b for b in c.body if isinstance(b, Comparison)]
-        head = Atom("inst", (Const(i), w, c.head, Atom("", tuple(body_atoms))))
+        head = Atom("hd", (Const(i), w, c.head)) if heads_only else Atom("inst", (Const(i), w, c.head, Atom("", tuple(body_atoms))))
         lines.append(str(Clause(head, tuple(body))))
     if chain:
         lines.append(str(Clause(encode.tag_atom("ex", w, Var("H")), (Literal(Atom("inst", (Var("I"), w, Var("H"), Var("B")))),))))
     if heads_only:
-        inst = Atom("inst", (Var("I"), w, Var("H"), Var("B")))
-        lines.append(str(Clause(Atom("hd", (Var("I"), w, Var("H"))), (Literal(inst),))))
+        assert not chain, "heads_only reads no bodies, so derived heads cannot chain"
         return "\n".join(lines) + "\n#show hd/3.\n"
     return "\n".join(lines) + "\n#show inst/4.\n"
