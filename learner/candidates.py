@@ -26,8 +26,8 @@ from .coverage import Examples, cover
 
 @dataclass(frozen=True)
 class SearchSettings:
-    beam: int = 8  # inconsistent clauses refined per level
-    keep: int = 24  # consistent clauses kept per level (most positives first)
+    beam: int = 5  # inconsistent clauses refined per level
+    keep: int = 12  # consistent clauses kept per level (most positives first)
 
 
 @dataclass

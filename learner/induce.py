@@ -42,7 +42,7 @@ log = logging.getLogger(__name__)
 class Settings:
     seed: int = 0
     rounds: int = 3  # refine-and-retrain rounds after the first fit
-    sample: int = 400  # worlds per task that the search grounds candidates on
+    sample: int = 250  # worlds per task that the search grounds candidates on
     max_slots: int = 12
     search: SearchSettings = SearchSettings()
     train: TrainSettings = TrainSettings()
