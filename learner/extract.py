@@ -99,7 +99,8 @@ def polish(matrix, labels, weights, clauses: list[Clause], columns: list[int], s
     """Swap a clause for another candidate while that makes no more errors and a simpler program.
 
     Weights that fit the data equally well may spread a rule over two specific clauses where one
-    general clause says the same; this local search on the crisp program finds the one clause.
+    general clause says the same, or stop with a slot on a clause that covers little; this local
+    search on the crisp program (add a clause, or swap one, while the cost falls) finishes the job.
     """
     def cost(cols: list[int]) -> tuple:
         return (round(crisp_errors(matrix, labels, weights, cols), 9), len(cols), tuple(sorted(simplicity(clauses[j]) for j in cols)))
@@ -108,7 +109,14 @@ def polish(matrix, labels, weights, clauses: list[Clause], columns: list[int], s
     best = cost(columns)
     for _ in range(rounds):
         improved = False
-        for j in list(columns):
+        for k in order:  # add a clause that removes errors
+            if k not in columns:
+                trial = prune(matrix, labels, weights, sorted(columns + [k]), size)
+                c = cost(trial)
+                if c < best:
+                    columns, best, improved = trial, c, True
+                    break
+        for j in list(columns) if not improved else ():
             for k in order:
                 if k in columns:
                     continue

@@ -33,8 +33,8 @@ class TrainSettings:
     steps: int = 400
     lr: float = 0.1
     init_scale: float = 1.0
-    tolerance: float = 1e-4  # early stop when the loss improves less than this over `patience` steps
-    patience: int = 20
+    tolerance: float = 1e-5  # early stop when the loss improves less than this over `patience` steps
+    patience: int = 40
     target_loss: float = 1e-3  # or when it is this low
     batch: int = 65536  # distinct rows per minibatch (whole batch below this)
 

@@ -1,0 +1,78 @@
+"""``hilp induce``: learn a rule file from a transition log."""
+
+from __future__ import annotations
+
+import sys
+import time
+
+NAME = "induce"
+HELP = "learn transition rules (a rule file) from a transition log"
+DESCRIPTION = """\
+Reads LOG (JSON Lines, docs/transition-logs.md) and learns, by refinement-based differentiable ILP
+(docs/induce.md), a rule file in the contract of docs/rule-files.md: precondition rules for the
+subgoal predicate and effect rules (adds and deletes) for each event predicate of the signature.
+Each learned clause carries a comment with its weight and coverage on the log. The rules are then
+replayed on the log (as `hilp check` does) and the accuracies printed. A target with no positive
+example is reported and gets no rule. The output is written atomically, and not at all on failure.
+The same log, signature and seed give the same file, byte for byte.
+
+examples:
+  hilp induce rules/room/example.jsonl --signature rules/room/signature.lp -o learned.lp
+  hilp induce room_train.jsonl --signature rules/room/signature.lp -o room.lp --seed 3
+"""
+
+
+def add_arguments(p) -> None:
+    p.add_argument("log", metavar="LOG", help="transition log (.jsonl)")
+    p.add_argument("--signature", metavar="SIG", required=True, help="signature file of the domain (.lp)")
+    p.add_argument("-o", "--output", metavar="RULES", required=True, help="rule file to write (.lp)")
+    p.add_argument("--seed", type=int, default=0, help="random seed of the search sample and the weights (default 0)")
+    p.add_argument("--rounds", type=int, default=None, metavar="N", help="refine-and-retrain rounds per target (default 3)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def run(args) -> int:
+    from dataclasses import replace
+
+    from tqdm import tqdm
+
+    from hilp.learner.induce import Settings, induce
+    from hilp.logic.rulefile import write_rules
+    from hilp.logic.signature import Signature
+    from hilp.logic.transitions import read_log
+
+    start = time.perf_counter()
+    sig = Signature.from_file(args.signature)
+    transitions = read_log(args.log, sig)
+    settings = Settings(seed=args.seed)
+    if args.rounds is not None:
+        settings = replace(settings, rounds=args.rounds)
+    bar = tqdm(total=1 + 2 * len(sig.events), desc="targets", unit="target", file=sys.stderr, disable=args.quiet, leave=False)
+
+    def progress(message: str) -> None:
+        if " clauses from " in message or message.endswith("no rule"):
+            bar.update(1)
+        bar.set_postfix_str(message[:60])
+
+    try:
+        result = induce(transitions, sig, settings, progress)
+    finally:
+        bar.close()
+    header = (
+        f"Transition rules learned by `hilp induce` from {args.log} ({len(transitions)} transitions),\n"
+        f"signature {args.signature}, seed {args.seed}. Contract: docs/rule-files.md.\n"
+        "Each clause: its weight, and the positives it covers / the negatives it wrongly covers in the log."
+    )
+    write_rules(args.output, result.rules, header)
+    c = result.check
+    print(f"log: {args.log} ({len(transitions)} transitions, {c.successes} successful)")
+    for t in result.tasks:
+        if t.note:
+            print(f"  {t.target}: {t.note}")
+        else:
+            print(f"  {t.target}: {len(t.clauses)} clause(s); {t.examples} examples in {t.worlds} distinct worlds, {t.candidates} candidates, {t.epochs} epochs, {t.rounds} refinement round(s)")
+    print(f"candidates generated: {result.candidates}; epochs: {result.epochs}")
+    print(f"precondition accuracy on the log: {c.precondition_accuracy:.4f} ({c.precondition_correct}/{c.transitions})")
+    print(f"next-state accuracy on the log:   {c.next_state_accuracy:.4f} ({c.next_state_correct}/{c.successes})")
+    print(f"wrote {args.output} ({len(result.rules.precondition)} precondition, {len(result.rules.effect)} effect rules) in {time.perf_counter() - start:.1f} s (learning {result.seconds:.1f} s)")
+    return 0
