@@ -126,8 +126,7 @@ hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as ato
         self.body.place(float(x), float(y), self.placement.heading)
         self._visited = frozenset()
         self._at = 0
-        self._inside = np.zeros(self.n, dtype=bool)
-        self._check_circles()  # the start is clear of every circle: no visit
+        self._check_circles(visits=False)  # the start is clear of every circle anyway
         self._acc = (0.0, 0.0)
         self.steps = 0
         return self._get_obs(), self._get_info(None)
@@ -152,14 +151,14 @@ hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as ato
         forward = -1.0 if forward < -1.0 else (1.0 if forward > 1.0 else forward)
         turn = -1.0 if turn < -1.0 else (1.0 if turn > 1.0 else turn)
         body = self.body
-        vx, vy = body.vx, body.vy
+        x, y, vx, vy = body.x, body.y, body.vx, body.vy
         body.step(forward, turn)
         inv = 1.0 / self.params.dt
         self._acc = ((body.vx - vx) * inv, (body.vy - vy) * inv)
         self.steps += 1
-        # No circle can be entered or left before the robot has moved ``_slack`` metres (an L1
-        # bound on its path, using the speeds before and after the step): skip the check till then.
-        self._slack -= (abs(vx) + abs(vy) + abs(body.vx) + abs(body.vy)) * self.params.dt
+        # ``_slack`` is how far the robot was from the nearest rim when circles were last checked;
+        # until its steps add up to that distance (triangle inequality) no circle can hold it.
+        self._slack -= math.hypot(body.x - x, body.y - y)
         if self._slack > 0.0:
             return self.step_reward, False, None
         visit = self._check_circles()
@@ -167,14 +166,14 @@ hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as ato
             return self.success_reward, True, visit
         return self.step_reward, False, visit
 
-    def _check_circles(self) -> Optional[int]:
+    def _check_circles(self, visits: bool = True) -> Optional[int]:
         """Update which circles hold the robot's centre; returns the circle visited now, if any."""
         dist = self.sensors.distances(self.body.x, self.body.y)
         radius = self.layout.circle_radius
         inside = dist < radius
-        entered = inside & ~self._inside
+        entered = inside & ~self._inside if visits else ()
         self._inside = inside
-        self._slack = 0.0 if inside.any() else float(dist.min()) - radius - 1e-3
+        self._slack = 0.0 if inside.any() else float(dist.min()) - radius - 1e-6
         visit = None
         for i in np.flatnonzero(entered):
             colour = self.layout.circles[i]
@@ -235,12 +234,7 @@ hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as ato
     def teleport(self, x: float, y: float, angle: float) -> None:
         """Put the robot at rest at (x, y) facing ``angle``; entering a circle by teleport is no visit."""
         self.body.place(x, y, angle)
-        self._check_circles_quietly()
-
-    def _check_circles_quietly(self) -> None:
-        dist = self.sensors.distances(self.body.x, self.body.y)
-        self._inside = dist < self.layout.circle_radius
-        self._slack = 0.0 if self._inside.any() else float(dist.min()) - self.layout.circle_radius - 1e-3
+        self._check_circles(visits=False)
 
     # -- helpers ---------------------------------------------------------------------------------
 

@@ -67,6 +67,7 @@ class Planner:
         # Graph nodes: the circle centres (as targets), then the usable octagon corners.
         self.nodes = np.concatenate([self.centres, verts[inside]], axis=0)
         self._blocked = self._blocked_by(self.nodes, self.nodes)  # (V, V, n)
+        self._lengths = np.linalg.norm(self.nodes[:, None, :] - self.nodes[None, :, :], axis=2)
 
     def _blocked_by(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """``out[i, j, m]``: the segment a[i]-b[j] passes within keep_out of circle m's centre."""
@@ -86,12 +87,17 @@ class Planner:
         Circles in ``exclude`` (the one the robot is in) and the target itself are no obstacles.
         """
         source = np.asarray(source, dtype=float)
+        return self._route(source, self._blocked_by(source[None, :], self.nodes)[0], target, exclude)
+
+    def _route(self, source: np.ndarray, blocked_row: np.ndarray, target: int, exclude: tuple) -> Route:
         obstacle = np.ones(self.n, dtype=bool)
         obstacle[list(exclude) + [target]] = False
+        from_source = ~blocked_row[:, obstacle].any(-1)
+        if from_source[target]:  # the straight line is clear: nothing is shorter
+            points = np.stack([source, self.centres[target]])
+            return Route(points, float(np.linalg.norm(points[1] - points[0])), 0.0)
         free_nodes = ~self._blocked[:, :, obstacle].any(-1)
-        length = np.linalg.norm(self.nodes[:, None, :] - self.nodes[None, :, :], axis=2)
-        weights = np.where(free_nodes, length, np.inf)
-        from_source = ~self._blocked_by(source[None, :], self.nodes)[0][:, obstacle].any(-1)
+        weights = np.where(free_nodes, self._lengths, np.inf)
         first = np.where(from_source, np.linalg.norm(self.nodes - source, axis=1), np.inf)
         dist, prev = _dijkstra(weights, first)
         if not math.isfinite(dist[target]):
@@ -109,7 +115,9 @@ class Planner:
             out[("start", j + 1)] = self.route(start, j).steps(self.radius)
             for i in range(j):
                 # Routes between circle centres are symmetric: the same path backwards.
-                out[(i + 1, j + 1)] = out[(j + 1, i + 1)] = self.route(self.centres[i], j, exclude=(i,)).steps(self.radius)
+                # Circle centres are graph nodes 0..n-1: their blocking rows are already known.
+                route = self._route(self.centres[i], self._blocked[i], j, (i,))
+                out[(i + 1, j + 1)] = out[(j + 1, i + 1)] = route.steps(self.radius)
         return out
 
 
