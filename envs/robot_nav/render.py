@@ -2,7 +2,7 @@
 
 :func:`draw` is the env's ``rgb_array`` frame: the walled arena, the circles (numbered by id; a
 white ring once their colour is visited), the robot with its heading, and the colour lidar as rays
-whose length grows with the reading. :func:`render_png` is ``hilp render --env robot_nav``.
+(one per lit bin, in the bin's direction) whose length grows with the reading. :func:`render_png` is ``hilp render --env robot_nav``.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ RGB = {
 FLOOR, WALL, ROBOT = (242, 240, 232), (70, 60, 50), (40, 110, 160)
 PIXELS_PER_METRE = 40
 BORDER = 8
-LIDAR_REACH = 2.5  # metres drawn for a reading of 1
+LIDAR_BASE, LIDAR_REACH = 0.4, 2.5  # metres drawn for a reading of 0+ and per unit of reading
 
 # A 3x5 bitmap font for circle ids.
 _DIGITS = {
@@ -113,7 +113,7 @@ def draw(env) -> np.ndarray:
         readings = obs[OBS_SLICES[f"lidar_{colour}"]]
         for k in np.flatnonzero(readings > 0):
             a = body.angle + (k + 0.5) * 2 * math.pi / BINS
-            reach = LIDAR_REACH * float(readings[k])
+            reach = LIDAR_BASE + LIDAR_REACH * float(readings[k])
             canvas.line(body.x, body.y, body.x + reach * math.cos(a), body.y + reach * math.sin(a), RGB[colour], width=2)
     r = env.params.radius
     canvas.disc(body.x, body.y, r, ROBOT)
