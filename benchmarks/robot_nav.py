@@ -9,7 +9,8 @@
    driven by the oracle run.
 3. gymnasium's vector API: a SyncVectorEnv of ``--envs`` (steps counted over all envs).
 4. Resets per second (placement, planner and ``connect`` estimates).
-Target: >= 20,000 steps/s single env, lidar included.
+Target: >= 20,000 steps/s single env, lidar included. Single-env rates are also given per CPU
+second of the process, which a busy machine does not distort.
 """
 
 from __future__ import annotations
@@ -28,15 +29,16 @@ def actions(steps: int, shape=(2,)) -> np.ndarray:
     return np.random.default_rng(0).uniform(-1, 1, size=(steps,) + shape).astype(np.float32)
 
 
-def single(env, steps: int) -> float:
+def single(env, steps: int) -> tuple:
+    """(steps per wall-clock second, steps per CPU second of this process)."""
     env.reset(seed=0)
     acts = actions(steps)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for a in acts:
         _, _, terminated, truncated, _ = env.step(a)
         if terminated or truncated:
             env.reset()
-    return steps / (time.perf_counter() - t0)
+    return steps / (time.perf_counter() - t0), steps / (time.process_time() - c0)
 
 
 def physics(layout: str, steps: int) -> float:
@@ -80,9 +82,9 @@ def main() -> None:
     args = ap.parse_args()
     bare = single(RobotNavEnv(args.layout), args.steps)
     made = single(gym.make("hilp/RobotNav-v0", layout=args.layout), args.steps)
-    print(f"layout {args.layout}, {args.steps} random-action steps")
-    print(f"  single env, RobotNavEnv.step:          {bare:10,.0f} steps/s  (target >= 20,000)")
-    print(f"  single env, gym.make (wrappers):       {made:10,.0f} steps/s")
+    print(f"layout {args.layout}, {args.steps} random-action steps (CPU-time rates ignore other load on the machine)")
+    print(f"  single env, RobotNavEnv.step:          {bare[0]:10,.0f} steps/s  ({bare[1]:,.0f} per CPU second; target >= 20,000)")
+    print(f"  single env, gym.make (wrappers):       {made[0]:10,.0f} steps/s  ({made[1]:,.0f} per CPU second)")
     print(f"  physics only, RobotNavEnv.advance:     {physics(args.layout, args.steps):10,.0f} steps/s")
     print(f"  SyncVectorEnv x{args.envs}:                  {vector(args.layout, args.envs, args.steps):10,.0f} steps/s")
     print(f"  resets:                                {resets(args.layout, args.resets):10,.1f} /s")
