@@ -14,7 +14,7 @@ never candidates; of their refinements only those that bind more of the head are
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterable, Optional, Sequence
+from typing import Callable, Iterable, Optional, Sequence
 
 import numpy as np
 
@@ -54,18 +54,24 @@ def search(
     settings: SearchSettings = SearchSettings(),
     focus: Optional[np.ndarray] = None,
     seen: Optional[set] = None,
+    refine: Optional[Callable[[Clause], list]] = None,
 ) -> list[Candidate]:
     """Candidates reachable from ``roots``, refined where they derive negatives.
 
     ``focus``: ids of the positives that matter (the unexplained ones); by default all positives.
     ``seen``: texts of clauses already generated (updated), so that repeated searches add only new ones.
+    ``refine``: the one-step refinement (default ``refiner.refine``; the learner passes a memoised one).
+    Refinements derive a subset of what their parent derives, so each level is grounded only on
+    the worlds where a clause refined at the level before derives something.
     """
     seen = set() if seen is None else seen
+    refine = refine or refiner.refine
     frontier = [c for c in roots]
     found: list[Candidate] = []
+    where = np.asarray(sorted(worlds), dtype=np.int64)
     while frontier:
         safe = [c for c in frontier if c.is_safe()]
-        coverage = cover(examples, safe, worlds)
+        coverage = cover(examples, safe, where)
         labels, weights = examples.labels(), examples.weights()
         wanted = np.zeros(len(labels), dtype=bool)
         if focus is None:
@@ -86,15 +92,19 @@ def search(
         chosen = [cand.clause for _, cand in parents[: settings.beam]]
         found.extend(cand for _, cand in parents[: settings.beam])
         unsafe = sorted((c for c in frontier if not c.is_safe()), key=str)[: settings.beam]
-        frontier = _children(refiner, chosen + unsafe, seen)
+        frontier = _children(refine, chosen + unsafe, seen)
+        if not unsafe:
+            w = np.asarray(examples.world, dtype=np.int64)
+            hit = [w[cand.ids] for _, cand in parents[: settings.beam]]
+            where = np.unique(np.concatenate(hit)) if hit else where[:0]
     return found
 
 
-def _children(refiner: Refiner, parents: Iterable[Clause], seen: set) -> list[Clause]:
+def _children(refine: Callable[[Clause], list], parents: Iterable[Clause], seen: set) -> list[Clause]:
     out = []
     for parent in parents:
         unbound = unbound_head_vars(parent)
-        for r in refiner.refine(parent):
+        for r in refine(parent):
             key = str(r)
             if key in seen:
                 continue

@@ -115,6 +115,15 @@ class TaskLearner:
         self.epochs = 0
         self.rounds = 0
         self.rng = np.random.default_rng(settings.seed)
+        self._refined: dict[str, list] = {}
+
+    def refine(self, c: Clause) -> list:
+        """One refinement step, memoised: rounds refine the same clauses again."""
+        key = str(c)
+        out = self._refined.get(key)
+        if out is None:
+            out = self._refined[key] = self.refiner.refine(c)
+        return out
 
     # -- candidates ------------------------------------------------------------------------------
     def sample(self, must: Sequence[int] = ()) -> list[int]:
@@ -128,7 +137,7 @@ class TaskLearner:
     def grow(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None) -> int:
         """Search from ``roots`` (focused on ``focus`` positives); returns how many clauses are new."""
         must = np.asarray(self.examples.world)[focus].tolist() if focus is not None and len(focus) else ()
-        found = search(self.refiner, roots, self.examples, self.sample(must), self.settings.search, focus)
+        found = search(self.refiner, roots, self.examples, self.sample(must), self.settings.search, focus, refine=self.refine)
         new = [c.clause for c in found if str(c.clause) not in self.pool]
         for c in new:
             self.pool[str(c)] = c

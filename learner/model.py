@@ -31,7 +31,7 @@ torch.set_num_threads(1)  # hundreds of tiny ops per step: threads cost more tha
 class TrainSettings:
     restarts: int = 3
     steps: int = 400
-    lr: float = 0.1
+    lr: float = 0.3
     init_scale: float = 1.0
     tolerance: float = 1e-5  # early stop when the loss improves less than this over `patience` steps
     patience: int = 40
