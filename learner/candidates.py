@@ -1,7 +1,8 @@
 """Candidate clauses by refinement, driven by the examples (the paper's Appendix A).
 
 Search starts from the most general clause of a target (:meth:`Refiner.roots_for`) and refines, level
-by level, only the clauses that derive negatives — and, among those, the ``beam`` most precise ones.
+by level, only the clauses that derive negatives — and, among those, the ``beam`` most precise ones;
+it stops early once every positive it looks for is derived by a clause that derives no negative.
 Each safe clause that derives at least one positive (of the *focus*, when one is given) is kept as a
 candidate *beside* its refinements, so a right clause that a few noisy labels make look wrong stays
 among the candidates and the weights, trained on all the data, decide. Search goes as deep as
@@ -69,6 +70,7 @@ def search(
     frontier = [c for c in roots]
     found: list[Candidate] = []
     where = np.asarray(sorted(worlds), dtype=np.int64)
+    explained = np.zeros(0, dtype=bool)  # wanted positives derived by a consistent candidate
     while frontier:
         safe = [c for c in frontier if c.is_safe()]
         coverage = cover(examples, safe, where)
@@ -78,6 +80,10 @@ def search(
             wanted[labels == 1] = True
         else:
             wanted[focus] = True
+        wanted &= np.isin(np.asarray(examples.world, dtype=np.int64), where)  # on the worlds searched
+        grown = np.zeros(len(labels), dtype=bool)  # ids only grow (new negatives)
+        grown[: len(explained)] = explained
+        explained = grown
         consistent, parents = [], []
         for c, ids in zip(safe, coverage):
             p = float(weights[ids[wanted[ids]]].sum())
@@ -89,6 +95,11 @@ def search(
         consistent.sort(key=lambda e: e[0])
         parents.sort(key=lambda e: e[0])
         found.extend(cand for _, cand in consistent[: settings.keep])
+        for _, cand in consistent[: settings.keep]:
+            explained[cand.ids] = True
+        if not (wanted & ~explained).any():
+            found.extend(cand for _, cand in parents[: settings.beam])
+            break  # every wanted positive has a clause that derives no negative: deeper adds nothing
         chosen = [cand.clause for _, cand in parents[: settings.beam]]
         found.extend(cand for _, cand in parents[: settings.beam])
         unsafe = sorted((c for c in frontier if not c.is_safe()), key=str)[: settings.beam]
