@@ -39,9 +39,9 @@ def tagged_facts(tag: str, world: int, atoms: Iterable[Atom], declare: bool = Tr
     return text + f"{WORLD}({world}).\n" if declare else text
 
 
-def copy_tag(source: str, target: str) -> str:
-    """``target(W,A) :- source(W,A).``: facts shared by two tagged parts are written once."""
-    return f"{target}(W,A) :- {source}(W,A).\n"
+def shared_chunk(target: str, link: str, chunk: str) -> str:
+    """``target(W,A) :- link(W,K), chunk(K,A).``: a set of facts many worlds share, written once."""
+    return f"{target}(W,A) :- {link}(W,K), {chunk}(K,A).\n"
 
 
 def tagged_clause(c: Clause, tag: str, head_tag: str, w: Var) -> Clause:

@@ -16,7 +16,9 @@ from .rulefile import EFFECT, PRECONDITION, RuleFile, render
 from .signature import DEL, Signature
 from .terms import Atom
 
-_PRE, _EFF, _SHARED = "pre", "eff", "s"
+_PRE, _EFF = "pre", "eff"
+# c(K,A): a property set shared by many queries; lp(W,K) / le(W,K): query W's parts have set K.
+_CHUNK, _PRE_LINK, _EFF_LINK = "c", "lp", "le"
 
 
 @dataclass(frozen=True)
@@ -45,6 +47,10 @@ class Prediction:
         return self.derived_subgoals - {self.subgoal}
 
 
+def _body_predicates(clauses) -> frozenset:
+    return frozenset(a.pred for c in clauses for a in c.body_atoms())
+
+
 class Simulator:
     """Predicts transitions from a rule file; construct once, query many times."""
 
@@ -52,6 +58,10 @@ class Simulator:
         self.rules = rules
         self.signature = signature
         self._text = render(rules)
+        self._property_names = frozenset(p.name for p in signature.properties)
+        # Facts of predicates no body mentions cannot change what a part derives: leave them out.
+        self._pre_inputs = _body_predicates(rules.precondition)
+        self._eff_inputs = _body_predicates(rules.effect) | {signature.subgoal.name}
         scripts = "".join(s + "\n" for s in rules.scripts)
         sub = signature.subgoal
         events = [encode.pattern(e.name, e.arity) for e in signature.events]
@@ -59,8 +69,8 @@ class Simulator:
             scripts
             + encode.tagged(rules.precondition, _PRE)
             + encode.tagged(rules.effect, _EFF)
-            + encode.copy_tag(_SHARED, _PRE)
-            + encode.copy_tag(_SHARED, _EFF)
+            + encode.shared_chunk(_PRE, _PRE_LINK, _CHUNK)
+            + encode.shared_chunk(_EFF, _EFF_LINK, _CHUNK)
             + encode.show_tagged(_PRE, [encode.pattern(sub.name, sub.arity)])
             + encode.show_tagged(_EFF, events + [Atom(DEL, (e,)) for e in events])
         )
@@ -84,18 +94,36 @@ class Simulator:
         return asp.solve_atoms(sources, ["base", part], origin=self.rules.path, scripts=bool(self.rules.scripts))
 
     def simulate_batch(self, queries: Sequence[Query]) -> list[Prediction]:
-        """Many queries from one grounding; the same answers as :meth:`simulate` one by one."""
+        """Many queries from one grounding; the same answers as :meth:`simulate` one by one.
+
+        Queries that give both parts the same facts are answered once (logs repeat themselves).
+        """
         if not queries:
             return []
-        chunks = [self._batch_rules]
-        for i, q in enumerate(queries):
+        unique: dict[tuple, int] = {}
+        slot = []
+        for q in queries:
             common, pre_only, eff_only = contract.part_facts(q.state, q.subgoal, self.signature, q.observed)
-            chunks.append(encode.tagged_facts(_SHARED, i, common))
-            chunks.append(encode.tagged_facts(_PRE, i, pre_only, declare=False))
-            chunks.append(encode.tagged_facts(_EFF, i, eff_only, declare=False))
+            key = (
+                frozenset(a for a in common if a.pred in self._pre_inputs) | pre_only,
+                frozenset(a for a in common | eff_only if a.pred in self._eff_inputs) | {q.subgoal},
+            )
+            slot.append(unique.setdefault(key, len(unique)))
+        chunks = [self._batch_rules]
+        # Properties change little within an episode: each distinct property set is written once.
+        property_sets: dict[frozenset, int] = {}
+        for facts, i in unique.items():
+            for tag, link, part_facts in ((_PRE, _PRE_LINK, facts[0]), (_EFF, _EFF_LINK, facts[1])):
+                props = frozenset(a for a in part_facts if a.pred in self._property_names)
+                k = property_sets.get(props)
+                if k is None:
+                    k = property_sets[props] = len(property_sets)
+                    chunks.append(encode.tagged_facts(_CHUNK, k, props, declare=False))
+                chunks.append(f"{link}({i},{k}).\n")
+                chunks.append(encode.tagged_facts(tag, i, part_facts - props, declare=(tag == _PRE)))
         symbols = asp.solve([("base", "".join(chunks))], ["base"], origin=self.rules.path, shown=True, scripts=bool(self.rules.scripts))
-        pre: list[set] = [set() for _ in queries]
-        eff: list[list] = [[] for _ in queries]
+        pre: list[set] = [set() for _ in unique]
+        eff: list[list] = [[] for _ in unique]
         # One C call per symbol: its text "pre(W,atom)", split in Python; atoms parse from a cache.
         for sym in symbols:
             text = str(sym)
@@ -105,12 +133,14 @@ class Simulator:
                 pre[int(world)].add(inner)
             else:
                 eff[int(world)].append(inner)
+        derived_sets: list = [None] * len(unique)
         out = []
-        for i, q in enumerate(queries):
-            state = frozenset(q.state)
-            subgoals = frozenset(asp.parse_atom(t) for t in pre[i])
-            derived = [asp.parse_atom(t) for t in eff[i]] if q.subgoal in subgoals else ()
-            out.append(self._predict(state, q.subgoal, subgoals, derived))
+        for q, i in zip(queries, slot):
+            if derived_sets[i] is None:
+                subgoals = frozenset(asp.parse_atom(t) for t in pre[i])
+                derived_sets[i] = (subgoals, [asp.parse_atom(t) for t in eff[i]])
+            subgoals, derived = derived_sets[i]
+            out.append(self._predict(frozenset(q.state), q.subgoal, subgoals, derived if q.subgoal in subgoals else ()))
         return out
 
     def _predict(self, state: frozenset, subgoal: Atom, subgoals: frozenset, derived) -> Prediction:
