@@ -2,16 +2,16 @@
 
 from __future__ import annotations
 
-import importlib.util
 import shlex
 from pathlib import Path
 
 NAME = "demo"
 HELP = "run the main job on built-in defaults"
 DESCRIPTION = """\
-Checks the shipped reference rules of every domain against the shipped example logs and simulates a
-transition; where the room environment is installed, records a room log on the train map and checks
-the reference rules against it. Outputs go to --out (default demo_out/).
+The main job on built-in defaults: checks the shipped reference rules of every domain against the
+shipped example logs and simulates a transition; records a room log on the train map, checks the
+reference rules against it, learns rules from it with `hilp induce`, prints them and checks them,
+and plans with the learned rules. Outputs go to --out (default demo_out/).
 """
 
 
@@ -43,8 +43,17 @@ def run(args) -> int:
         "--subgoal", "reach_room(2)",
         "--observed", "connect(1,2). connect(2,1). room_has_key_color(2,red).",
     ])
-    if importlib.util.find_spec("hilp.envs.room.record") is not None:
-        log = out / "room_train.jsonl"
-        _run(["record", "--env", "room", "--map", "train", "--episodes", "30", "--seed", str(args.seed), "-o", str(log)])
-        _run(["check", str(shipped("room", "reference.lp")), str(log)])
+    log = out / "room_train.jsonl"
+    learned = out / "room_learned.lp"
+    signature = str(shipped("room", "signature.lp"))
+    _run(["record", "--env", "room", "--map", "train", "--episodes", "30", "--seed", str(args.seed), "-o", str(log)])
+    _run(["check", str(shipped("room", "reference.lp")), str(log)])
+    _run(["induce", str(log), "--signature", signature, "-o", str(learned), "--seed", str(args.seed)])
+    print(f"$ cat {learned}")
+    print(learned.read_text())
+    _run(["check", str(learned), str(log), "--signature", signature])
+    _run([
+        "plan", str(learned), "--signature", signature, "--goal", "reach_room(3)",
+        "--state", "reach_room(1). connect(1,2). connect(2,1). lock(1,3,red). lock(3,1,red). room_has_key_color(2,red).",
+    ])
     return 0
