@@ -1,0 +1,161 @@
+"""The hierarchy every agent shares: a high-level Q-learner choosing subgoals, a learned option
+solving them through the subtask solver, the subtask table giving eq. (2)'s extrinsic reward.
+
+:meth:`Hierarchy.real_episode` is the real-episode branch of Algorithm 1 (lines 4–17, 23–25): reset,
+label, choose p ε-greedily among the subgoals on offer, attempt it K times, update t and n,
+compute r_e, move to ŝ' (ŝ itself when every trial failed), update Q. The episode ends when the
+environment's symbolic goal (``info["goal"]``, e.g. ``reach_room(16)``) holds or after ``t_max``
+high-level steps. Reaching the goal adds ``goal_bonus`` to that step's r_e (the paper gives 10 for
+finishing the robot-navigation task, Appendix D; hilp does the same in every domain).
+
+The agents differ in what they add around it: ``hdqn`` nothing (:mod:`.hdqn`), ``ilp`` a learned
+rule model and model episodes (:mod:`.ilp_agent`), ``sdrl`` a planner over remembered transitions
+(:mod:`.sdrl`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Optional
+
+import numpy as np
+
+from hilp.logic.contract import observed_properties
+from hilp.logic.transitions import Transition, current_subgoal
+
+from .high_level import HighLevelConfig, TabularQ, epsilon_at
+from .options import DQNOption, OptionConfig
+from .subtasks import RewardConfig, SubtaskTable
+
+
+@dataclass(frozen=True)
+class AgentConfig:
+    trials: int = 10  # K: trials of one subtask from the same start state (Algorithm 1, line 9)
+    budget: int = 12  # low-level steps one trial may take (crossing a room and its corridor takes at most 6)
+    t_max: int = 40  # T_max: high-level steps in one episode
+    goal_bonus: float = 10.0  # extra extrinsic reward on the step that reaches the episode's goal
+    option: OptionConfig = field(default_factory=OptionConfig)
+    high: HighLevelConfig = field(default_factory=HighLevelConfig)
+    reward: RewardConfig = field(default_factory=RewardConfig)
+
+
+@dataclass
+class EpisodeResult:
+    """What one episode did, for the metrics row."""
+
+    model: bool
+    success: bool
+    ret: float
+    high_steps: int
+    env_steps: int
+    epsilon: float
+    transitions: list = field(default_factory=list)
+
+
+class Hierarchy:
+    """Options + subtask table + tabular Q, with the real-episode loop."""
+
+    name = "hierarchy"
+
+    def __init__(self, domain, config: AgentConfig = AgentConfig(), seed: int = 0):
+        self.domain = domain
+        self.config = config
+        self.seed = seed
+        self.rng = np.random.default_rng(seed)
+        self.option = DQNOption(domain.n_inputs, domain.n_actions, config.option, seed)
+        self.q = TabularQ(domain.signature, config.high, domain.ignore)
+        self.table = SubtaskTable(config.reward)
+        self.known: frozenset = frozenset()  # every property observed on this map so far
+        self.initial: Optional[frozenset] = None  # the labelled start state of a real episode
+        self.reached: set = set()  # subgoal atoms reached in real episodes
+        self.real_episodes = 0
+        self.env_steps = 0
+
+    def epsilon(self, episodes: int) -> float:
+        return epsilon_at(self.config.high, self.real_episodes, episodes)
+
+    def episode(self, episodes: int) -> list:
+        """One real episode (and whatever the agent adds around it): a list of EpisodeResult."""
+        return [self.real_episode(episodes)]
+
+    def choose(self, state: frozenset, offered: list, epsilon: float):
+        return self.q.act(state, offered, epsilon, self.rng)
+
+    def real_episode(self, episodes: int) -> EpisodeResult:
+        d, c = self.domain, self.config
+        eps = self.epsilon(episodes)
+        state = d.reset(seed=int(self.rng.integers(2**31)))
+        self.initial = state
+        self.reached.add(current_subgoal(state, d.signature))
+        goal = d.goal
+        out = EpisodeResult(False, False, 0.0, 0, 0, eps)
+        for _ in range(c.t_max):
+            self.known |= observed_properties(state, d.signature)
+            offered = d.offered(state)
+            p = self.choose(state, offered, eps)
+            here = current_subgoal(state, d.signature)
+            att = d.attempt(p, self.option, c.trials, self.rng, c.option.eta, epsilon=self.trial_epsilon)
+            t = att.transition
+            self.table.record(here, p, att.outcomes, att.success_reward)
+            done = goal in t.next_state
+            r = self.table.extrinsic(here, p) + (c.goal_bonus if done else 0.0)
+            self.observe(t, r, done)
+            self.q.update(state, p, r, t.next_state, [] if done else d.offered(t.next_state), done)
+            out.transitions.append(replace(t, episode=self.real_episodes))
+            out.high_steps += 1
+            out.env_steps += t.steps
+            out.ret += t.reward
+            state = t.next_state
+            self.reached.add(current_subgoal(state, d.signature))
+            if done:
+                out.success = True
+                break
+        self.known |= observed_properties(state, d.signature)
+        self.env_steps += out.env_steps
+        self.real_episodes += 1
+        return out
+
+    def trial_epsilon(self, k: int, trials: int) -> float:
+        """The option's ε in trial k of K: its own schedule, rising to k/K as trials keep failing,
+        so an attempt exploits what the option knows first and explores when that does not work."""
+        return max(self.option.epsilon, k / trials)
+
+    def observe(self, t: Transition, reward: float, done: bool) -> None:
+        """A hook for agents that learn from each real transition (the base learns nothing more)."""
+
+    def rules_text(self) -> Optional[str]:
+        """The current rule file as text, for ``DIR/rules.lp`` (None: this agent has none)."""
+        return None
+
+    @property
+    def n_rules(self) -> int:
+        return 0
+
+    # -- checkpoints -----------------------------------------------------------------------------
+    def tensors(self) -> dict:
+        return {"option": self.option.state_dict()}
+
+    def to_json(self) -> dict:
+        return {
+            "rng": self.rng.bit_generator.state,
+            "q": self.q.to_json(),
+            "table": self.table.to_json(),
+            "known": sorted(str(a) for a in self.known),
+            "initial": None if self.initial is None else sorted(str(a) for a in self.initial),
+            "reached": sorted(str(a) for a in self.reached),
+            "real_episodes": self.real_episodes,
+            "env_steps": self.env_steps,
+        }
+
+    def load(self, tensors: dict, state: dict) -> None:
+        from hilp.logic.asp import parse_atom
+
+        self.option.load_state_dict(tensors["option"])
+        self.rng.bit_generator.state = state["rng"]
+        self.q.load_json(state["q"])
+        self.table.load_json(state["table"])
+        self.known = frozenset(parse_atom(a) for a in state["known"])
+        self.initial = None if state["initial"] is None else frozenset(parse_atom(a) for a in state["initial"])
+        self.reached = {parse_atom(a) for a in state["reached"]}
+        self.real_episodes = state["real_episodes"]
+        self.env_steps = state["env_steps"]

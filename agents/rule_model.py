@@ -1,0 +1,153 @@
+"""The agent's symbolic transition model: a rule file learned by ``hilp.learner``, run by ``hilp.logic``.
+
+This is the one file that ties the ``ilp`` agent to the learner (Algorithm 1, lines 17–18 and
+27–28). It keeps the buffer B of real transitions (distinct ones, with counts), checks each new one
+against the current rules with the clingo simulator, and when some transition is unexplained
+(the rules get its success or its next state wrong) it re-learns the rule file from the buffer
+with :func:`hilp.learner.induce.induce` — whose refinement search starts from the most general
+clauses for missed positives and from the program's own clauses for derived negatives, the paper's
+refinement-on-unexplained (Appendix A). Re-learning only when something is unexplained keeps the
+cost to a handful of fits per run. An unexplained success (something the rules do not know yet,
+such as the first lock opened) triggers a fit after ``min_gap`` real episodes; unexplained failures
+alone — mostly an immature option failing where the rules say the subgoal is achievable, which no
+rule can explain — only every ``refit_gap`` episodes.
+
+Predictions (:meth:`RuleModel.predict`) always come from the current ``.lp`` rules through
+:class:`hilp.logic.simulate.Simulator` — never from a Python copy of the dynamics — and are cached
+per rule file. A model started from a given file (``--rules``, transfer) keeps it as long as it
+explains what happens; once it does not, it is re-learned from the buffer like any other.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from typing import Iterable, Optional
+
+from hilp.logic.check import next_state_ok, precondition_ok
+from hilp.logic.rulefile import RuleFile, render, rules_from_text, write_rules
+from hilp.logic.signature import Signature
+from hilp.logic.simulate import Prediction, Query, Simulator
+from hilp.logic.transitions import Transition, transition_from_json
+from hilp.logic.errors import Where
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    min_gap: int = 1  # real episodes between re-learnings when a success is unexplained
+    refit_gap: int = 25  # real episodes between re-learnings when only failures are unexplained
+    max_buffer: int = 5000  # distinct transitions kept in the model's buffer B (oldest dropped first)
+
+
+def learn_rules(transitions: list, signature: Signature, seed: int) -> RuleFile:
+    """The learner's rule file for ``transitions`` (the adapter's one call into ``hilp.learner``)."""
+    from hilp.learner.induce import Settings, induce
+
+    return induce(transitions, signature, Settings(seed=seed)).rules
+
+
+class RuleModel:
+    """B, the current rules and their simulator; re-learned when a transition is unexplained."""
+
+    def __init__(self, signature: Signature, rules: Optional[RuleFile] = None, config: ModelConfig = ModelConfig(), seed: int = 0):
+        self.signature = signature
+        self.config = config
+        self.seed = seed
+        self.counts: dict = {}  # Transition (without episode/env/line) -> how many times seen
+        self.pending = 0  # unexplained transitions since the last fit
+        self.pending_successes = 0  # of which successes (something the rules do not know yet)
+        self.fits = 0
+        self.last_fit_episode = -(10**9)
+        self._set_rules(rules if rules is not None else RuleFile())
+
+    def _set_rules(self, rules: RuleFile) -> None:
+        self.rules = rules
+        self.simulator = Simulator(rules, self.signature)
+        self._cache: dict = {}
+
+    @property
+    def n_rules(self) -> int:
+        return len(self.rules.precondition) + len(self.rules.effect)
+
+    # -- Algorithm 1, lines 17-18 and 27-28 ------------------------------------------------------
+    def add(self, transitions: Iterable[Transition]) -> int:
+        """Store real transitions in B; returns how many of the new distinct ones are unexplained."""
+        new = []
+        for t in transitions:
+            key = Transition(t.state, t.subgoal, t.next_state, t.success)
+            if key in self.counts:
+                self.counts[key] += 1
+            else:
+                self.counts[key] = 1
+                new.append(key)
+        while len(self.counts) > self.config.max_buffer:
+            self.counts.pop(next(iter(self.counts)))
+        bad = [t for t in new if not self.explains(t)]
+        self.pending += len(bad)
+        self.pending_successes += sum(1 for t in bad if t.success)
+        return len(bad)
+
+    def explains(self, t: Transition) -> bool:
+        p = self.simulator.simulate(t.state, t.subgoal, t.next_state)
+        return precondition_ok(t, p) and (not t.success or next_state_ok(t, p, self.signature))
+
+    def update(self, episode: int) -> bool:
+        """Re-learn the rules from B if something is unexplained; True when the rules changed."""
+        gap = episode - self.last_fit_episode
+        due = (self.pending_successes and gap >= self.config.min_gap) or (self.pending and gap >= self.config.refit_gap)
+        if not due:
+            return False
+        transitions = [t for t, n in self.counts.items() for _ in range(min(n, 20))]
+        if not any(t.success for t in transitions):
+            return False
+        rules = learn_rules(transitions, self.signature, self.seed + self.fits)
+        self.fits += 1
+        self.last_fit_episode = episode
+        changed = render(rules) != render(self.rules)
+        if changed:
+            self._set_rules(rules)
+        bad = [t for t in self.counts if not self.explains(t)]
+        self.pending, self.pending_successes = len(bad), 0
+        log.info("rule model fit %d: %d rules, %d of %d distinct transitions unexplained", self.fits, self.n_rules, self.pending, len(self.counts))
+        return changed
+
+    # -- model episodes --------------------------------------------------------------------------
+    def predict(self, state: frozenset, subgoal) -> Prediction:
+        """What the ``.lp`` rules say of attempting ``subgoal`` in ``state`` (clingo, cached)."""
+        key = (state, subgoal)
+        p = self._cache.get(key)
+        if p is None:
+            p = self._cache[key] = self.simulator.simulate(state, subgoal)
+            if len(self._cache) > 100000:
+                self._cache.clear()
+        return p
+
+    def predict_many(self, state: frozenset, subgoals: list) -> list:
+        """Predictions for several subgoals from one state, from one clingo grounding."""
+        todo = [g for g in subgoals if (state, g) not in self._cache]
+        if todo:
+            for g, p in zip(todo, self.simulator.simulate_batch([Query(state, g) for g in todo])):
+                self._cache[(state, g)] = p
+        return [self._cache[(state, g)] for g in subgoals]
+
+    def export(self, path, header: str = "") -> None:
+        write_rules(path, self.rules, header)
+
+    # -- checkpoints -----------------------------------------------------------------------------
+    def to_json(self) -> dict:
+        return {
+            "rules": render(self.rules),
+            "buffer": [[t.to_json(), n] for t, n in self.counts.items()],
+            "pending": self.pending,
+            "pending_successes": self.pending_successes,
+            "fits": self.fits,
+            "last_fit_episode": self.last_fit_episode,
+        }
+
+    def load_json(self, d: dict) -> None:
+        self._set_rules(rules_from_text(d["rules"], self.signature, "<checkpoint rules>"))
+        self.counts = {transition_from_json(obj, self.signature, Where("<checkpoint>")): n for obj, n in d["buffer"]}
+        self.pending, self.pending_successes = d["pending"], d["pending_successes"]
+        self.fits, self.last_fit_episode = d["fits"], d["last_fit_episode"]

@@ -1,0 +1,238 @@
+"""The training loop behind ``hilp train``: episodes, metrics, rules, curve, checkpoints, resume.
+
+Files in the output folder DIR:
+
+- ``metrics.csv``: one row per episode, real or model (:data:`COLUMNS`); ``env_steps`` is the
+  cumulative count of low-level environment steps, every step of every option trial included;
+  ``model_episode`` is 1 for an episode played in the learned model (its ``success`` is not a
+  real one, and it takes no environment step).
+- ``transitions.jsonl``: every real high-level transition, in the transition-log format
+  (``docs/transition-logs.md``; ``hilp check DIR/rules.lp DIR/transitions.jsonl`` scores the rules).
+- ``rules.lp``: the agent's current rule file (``ilp``), rewritten after every update.
+- ``curve.png``: success rate over the last 20 real episodes against environment steps.
+- ``checkpoint.json`` + ``checkpoint-<n>.pt``: the whole agent after real episode n — networks,
+  optimiser, replay (tensors, for ``torch.load(..., weights_only=True)``), and Q table, subtask
+  table, rule-model buffer, RNG states and counters (JSON). The ``.pt`` is written first, the JSON
+  that names it last, each atomically, so a kill at any moment leaves a consistent pair.
+
+``resume`` reads the checkpoint, cuts ``metrics.csv`` and ``transitions.jsonl`` back to what it had
+logged (rows of an episode that the kill interrupted are dropped; the episode is played again from
+the same RNG state), and goes on; a resumed run writes the same files as one never interrupted.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import logging
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Callable, Optional
+
+import torch
+
+from hilp.logic.errors import HilpError, InputError
+from hilp.logic.fileio import atomic_open, atomic_write_text
+
+from .hierarchy import AgentConfig, EpisodeResult
+
+log = logging.getLogger(__name__)
+
+COLUMNS = ("episode", "real_episode", "model_episode", "env_steps", "success", "return", "high_steps",
+           "subtask_success_rate", "epsilon", "rules", "success_rate_20", "seconds")
+AGENTS = ("ilp", "hdqn", "sdrl")
+WINDOW = 20
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    env: str = "room"  # environment: room or robot_nav
+    map: str = "train"  # map (room) or layout (robot_nav): a built-in name or a file
+    agent: str = "ilp"  # agent: ilp (the paper's method), hdqn or sdrl (baselines)
+    episodes: int = 100  # real episodes to train for (model episodes come on top)
+    seed: int = 0  # seed of every random choice: the same seed gives the same run
+    curve_every: int = 10  # real episodes between redraws of curve.png
+
+
+def make_domain(cfg: TrainConfig, agent_cfg: AgentConfig):
+    if cfg.env == "room":
+        from .room import RoomDomain
+
+        return RoomDomain(cfg.map, budget=agent_cfg.budget)
+    if cfg.env == "robot_nav":
+        raise InputError("--env", "robot_nav agents are not implemented yet (issue 6, part 6); use --env room")
+    raise InputError("--env", f"unknown environment {cfg.env!r}; expected room or robot_nav")
+
+
+def make_agent(cfg: TrainConfig, agent_cfg: AgentConfig, ilp_cfg=None, rules_path: Optional[str] = None):
+    domain = make_domain(cfg, agent_cfg)
+    rules = None
+    if rules_path is not None:
+        from hilp.logic.rulefile import load_rules
+
+        rules = load_rules(rules_path, domain.signature)
+    if cfg.agent == "ilp":
+        from .ilp_agent import ILPAgent, ILPConfig
+
+        return ILPAgent(domain, agent_cfg, cfg.seed, ilp_cfg or ILPConfig(), rules)
+    if rules is not None:
+        raise InputError("--rules", f"only the ilp agent starts from a rule file, not {cfg.agent!r}")
+    if cfg.agent == "hdqn":
+        from .hdqn import HDQNAgent
+
+        return HDQNAgent(domain, agent_cfg, cfg.seed)
+    if cfg.agent == "sdrl":
+        from .sdrl import SDRLAgent
+
+        return SDRLAgent(domain, agent_cfg, cfg.seed)
+    raise InputError("--agent", f"unknown agent {cfg.agent!r}; expected one of {', '.join(AGENTS)}")
+
+
+class Run:
+    """A training run writing into ``out``; :meth:`train` plays real episodes up to ``cfg.episodes``."""
+
+    def __init__(self, agent, cfg: TrainConfig, out, settings: Optional[dict] = None):
+        self.agent = agent
+        self.cfg = cfg
+        self.out = Path(out)
+        self.settings = settings or {}
+        self.rows = 0
+        self.transitions = 0
+        self.seconds = 0.0
+        self.recent: list = []
+
+    # -- files -----------------------------------------------------------------------------------
+    @property
+    def metrics_path(self) -> Path:
+        return self.out / "metrics.csv"
+
+    @property
+    def log_path(self) -> Path:
+        return self.out / "transitions.jsonl"
+
+    def start(self, resume: bool) -> None:
+        self.out.mkdir(parents=True, exist_ok=True)
+        ck = self.out / "checkpoint.json"
+        if resume and ck.exists():
+            self._load(ck)
+            return
+        if not resume and (ck.exists() or self.metrics_path.exists()):
+            raise HilpError(f"{self.out}: holds a run already; pass --resume to continue it or choose another --out")
+        with atomic_open(self.metrics_path) as h:
+            h.write(",".join(COLUMNS) + "\n")
+        atomic_write_text(self.log_path, "")
+        self._write_rules()
+
+    def _load(self, ck: Path) -> None:
+        state = json.loads(ck.read_text(encoding="utf-8"))
+        saved = state["config"]
+        for key in ("env", "map", "agent", "seed"):
+            if saved[key] != getattr(self.cfg, key):
+                raise HilpError(f"{ck}: the run was started with --{key} {saved[key]}, not {getattr(self.cfg, key)}")
+        tensors = torch.load(self.out / state["tensors"], weights_only=True)
+        self.agent.load(tensors, state["agent"])
+        self.rows, self.transitions, self.seconds = state["rows"], state["transitions"], state["seconds"]
+        self.recent = state["recent"]
+        _truncate_lines(self.metrics_path, self.rows + 1)
+        _truncate_lines(self.log_path, self.transitions)
+        log.info("resumed %s after real episode %d", self.out, self.agent.real_episodes)
+
+    def _write_rules(self) -> None:
+        text = self.agent.rules_text()
+        if text is not None:
+            header = f"% Rules learned by hilp train --agent {self.cfg.agent} on {self.cfg.env}:{self.cfg.map}, seed {self.cfg.seed}, after {self.agent.real_episodes} real episodes.\n"
+            atomic_write_text(self.out / "rules.lp", header + text)
+
+    def _checkpoint(self) -> None:
+        n = self.agent.real_episodes
+        name = f"checkpoint-{n}.pt"
+        with atomic_open(self.out / name, "wb") as h:
+            torch.save(self.agent.tensors(), h)
+        state = {
+            "config": asdict(self.cfg), "settings": self.settings, "tensors": name, "rows": self.rows,
+            "transitions": self.transitions, "seconds": self.seconds, "recent": self.recent, "agent": self.agent.to_json(),
+        }
+        atomic_write_text(self.out / "checkpoint.json", json.dumps(state))
+        for old in self.out.glob("checkpoint-*.pt"):
+            if old.name != name:
+                old.unlink(missing_ok=True)
+
+    def _log(self, results: list, seconds: float) -> None:
+        with self.metrics_path.open("a", encoding="utf-8", newline="") as h:
+            w = csv.writer(h)
+            for r in results:
+                if not r.model:
+                    self.recent = (self.recent + [int(r.success)])[-WINDOW:]
+                w.writerow(self._row(r, seconds))
+                self.rows += 1
+        with self.log_path.open("a", encoding="utf-8") as h:
+            for r in results:
+                for t in r.transitions:
+                    h.write(json.dumps(t.to_json(), separators=(", ", ": ")) + "\n")
+                    self.transitions += 1
+
+    def _row(self, r: EpisodeResult, seconds: float) -> list:
+        a = self.agent
+        return [self.rows, a.real_episodes, int(r.model), a.env_steps, int(r.success), round(r.ret, 3), r.high_steps,
+                round(a.table.success_rate(), 4), round(r.epsilon, 4), a.n_rules, round(self.success_rate, 4), round(seconds, 2)]
+
+    @property
+    def success_rate(self) -> float:
+        return sum(self.recent) / len(self.recent) if self.recent else 0.0
+
+    # -- the loop --------------------------------------------------------------------------------
+    def train(self, progress: Optional[Callable[["Run"], None]] = None, stop_after: Optional[int] = None) -> None:
+        """Play real episodes until ``cfg.episodes`` (or ``stop_after`` more, for tests)."""
+        played = 0
+        while self.agent.real_episodes < self.cfg.episodes:
+            if stop_after is not None and played >= stop_after:
+                return
+            t0 = time.perf_counter()
+            results = self.agent.episode(self.cfg.episodes)
+            self.seconds += time.perf_counter() - t0
+            self._log(results, self.seconds)
+            self._write_rules()
+            self._checkpoint()
+            played += 1
+            if self.agent.real_episodes % self.cfg.curve_every == 0 or self.agent.real_episodes == self.cfg.episodes:
+                plot_curve(self.metrics_path, self.out / "curve.png", f"{self.cfg.agent} on {self.cfg.env}:{self.cfg.map}, seed {self.cfg.seed}")
+            if progress:
+                progress(self)
+
+
+def _truncate_lines(path: Path, keep: int) -> None:
+    """Keep the first ``keep`` lines of a text file (what a checkpoint had logged)."""
+    if not path.exists():
+        raise HilpError(f"{path}: missing; the checkpoint beside it expects {keep} lines")
+    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
+    if len(lines) < keep:
+        raise HilpError(f"{path}: holds {len(lines)} lines, the checkpoint expects at least {keep}")
+    if len(lines) > keep:
+        atomic_write_text(path, "".join(lines[:keep]))
+
+
+def read_metrics(path) -> list:
+    with open(path, encoding="utf-8", newline="") as h:
+        return list(csv.DictReader(h))
+
+
+def plot_curve(metrics_path, png_path, title: str = "") -> None:
+    """Success over the last 20 real episodes against environment steps."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = [r for r in read_metrics(metrics_path) if r["model_episode"] == "0"]
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot([int(r["env_steps"]) for r in rows], [float(r["success_rate_20"]) for r in rows], label="success (last 20 real episodes)")
+    ax.plot([int(r["env_steps"]) for r in rows], [float(r["subtask_success_rate"]) for r in rows], label="subtask success rate", alpha=0.6)
+    ax.set_xlabel("environment steps")
+    ax.set_ylim(-0.02, 1.02)
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    with atomic_open(png_path, "wb") as h:
+        fig.savefig(h, format="png", dpi=100)
+    plt.close(fig)

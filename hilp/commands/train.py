@@ -1,0 +1,99 @@
+"""``hilp train``: train a hierarchical agent (the paper's method or a baseline) on an environment."""
+
+from __future__ import annotations
+
+NAME = "train"
+HELP = "train a hierarchical agent (ilp, hdqn or sdrl) and write metrics, rules, curve and checkpoints"
+DESCRIPTION = """\
+Trains an agent for N real episodes and writes into DIR: metrics.csv (one row per episode, real or
+model: cumulative environment steps, success, return, subtask success rate, ...), transitions.jsonl
+(every real transition), rules.lp (the current learned rules; ilp only), curve.png (the learning
+curve) and a checkpoint after every episode. --resume continues a run that was stopped.
+
+agents:
+  ilp   the paper's method (Algorithm 1): options, a rule model learned by ILP from real
+        transitions, and episodes simulated in the learned .lp rules between real ones
+  hdqn  hierarchical DQN (Kulkarni et al. 2016): the same hierarchy without a transition model
+  sdrl  SDRL (Lyu et al. 2019) without transition knowledge: a clingo planner over the
+        transitions experienced so far
+
+examples:
+  hilp train --env room --map train --agent ilp --episodes 100 --out runs/ilp
+  hilp train --env room --map train --agent hdqn --episodes 300 --seed 1 --out runs/hdqn
+  hilp train --env room --map test1 --agent ilp --rules runs/ilp/rules.lp --out runs/transfer
+  hilp train --env room --map train --agent ilp --episodes 300 --out runs/ilp --resume
+"""
+
+
+def add_arguments(p) -> None:
+    from hilp.agents.config import add_config_arguments
+    from hilp.agents.high_level import HighLevelConfig
+    from hilp.agents.hierarchy import AgentConfig
+    from hilp.agents.ilp_agent import ILPConfig
+    from hilp.agents.options import OptionConfig
+    from hilp.agents.rule_model import ModelConfig
+    from hilp.agents.subtasks import RewardConfig
+    from hilp.agents.train import AGENTS
+
+    p.add_argument("--env", choices=("room", "robot_nav"), default="room", help="environment (default room)")
+    p.add_argument("--map", "--layout", dest="map", default="train", metavar="NAME", help="map (room) or layout (robot_nav): built-in name or file (default train)")
+    p.add_argument("--agent", choices=AGENTS, default="ilp", help="agent (default ilp)")
+    p.add_argument("--episodes", type=int, default=100, metavar="N", help="real episodes; model episodes come on top (default 100)")
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (default 0)")
+    p.add_argument("--out", "-o", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--rules", metavar="FILE", help="start the ilp agent from this rule file (transfer, or rules edited by hand)")
+    p.add_argument("--resume", action="store_true", help="continue the run in DIR from its last checkpoint")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_config_arguments(p, AgentConfig, "", "hierarchy")
+    add_config_arguments(p, OptionConfig, "option", "options (DQN)")
+    add_config_arguments(p, HighLevelConfig, "high", "high level (tabular Q)")
+    add_config_arguments(p, RewardConfig, "reward", "extrinsic reward, eq. (2)")
+    add_config_arguments(p, ILPConfig, "ilp", "ilp agent")
+    add_config_arguments(p, ModelConfig, "model", "rule model")
+
+
+def run(args) -> int:
+    import sys
+
+    from hilp.agents.config import config_from_arguments
+    from hilp.agents.high_level import HighLevelConfig
+    from hilp.agents.hierarchy import AgentConfig
+    from hilp.agents.ilp_agent import ILPConfig
+    from hilp.agents.options import OptionConfig
+    from hilp.agents.rule_model import ModelConfig
+    from hilp.agents.subtasks import RewardConfig
+    from hilp.agents.train import Run, TrainConfig, make_agent
+    from hilp.logic.errors import InputError
+
+    if args.episodes < 1:
+        raise InputError("--episodes", f"must be at least 1, got {args.episodes}")
+    cfg = TrainConfig(env=args.env, map=args.map, agent=args.agent, episodes=args.episodes, seed=args.seed)
+    agent_cfg = config_from_arguments(
+        args, AgentConfig, "",
+        option=config_from_arguments(args, OptionConfig, "option"),
+        high=config_from_arguments(args, HighLevelConfig, "high"),
+        reward=config_from_arguments(args, RewardConfig, "reward"),
+    )
+    ilp_cfg = config_from_arguments(args, ILPConfig, "ilp", model=config_from_arguments(args, ModelConfig, "model"))
+    agent = make_agent(cfg, agent_cfg, ilp_cfg, args.rules)
+    run = Run(agent, cfg, args.out)
+    run.start(args.resume)
+    bar = None
+    if not args.no_progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=cfg.episodes, initial=agent.real_episodes, unit="ep", file=sys.stderr, dynamic_ncols=True)
+
+    def progress(r: Run) -> None:
+        if bar is not None:
+            bar.update(1)
+            bar.set_postfix(success=f"{r.success_rate:.2f}", env_steps=r.agent.env_steps, rules=r.agent.n_rules)
+
+    try:
+        run.train(progress)
+    finally:
+        if bar is not None:
+            bar.close()
+    print(f"{cfg.agent} on {cfg.env}:{cfg.map}: {agent.real_episodes} real episodes, {agent.env_steps} env steps, "
+          f"success over the last {len(run.recent)} real episodes {run.success_rate:.2f}; wrote {args.out}/metrics.csv")
+    return 0
