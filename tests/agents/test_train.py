@@ -1,0 +1,94 @@
+"""hilp train: outputs, seeded reproduction, --resume after a kill, --rules transfer, option help."""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from hilp.cli import main
+from hilp.agents.train import COLUMNS
+
+FAST = ["--trials", "2", "--budget", "8", "--t-max", "6", "--option-learning-starts", "16", "--no-progress"]
+
+
+def rows(path):
+    with open(path, newline="") as h:
+        return [{k: v for k, v in r.items() if k != "seconds"} for r in csv.DictReader(h)]
+
+
+@pytest.mark.parametrize("agent", ["hdqn", "ilp"])
+def test_train_writes_metrics_rules_curve_and_checkpoint(agent, locked_map, tmp_path):
+    out = tmp_path / agent
+    assert main(["train", "--map", locked_map, "--agent", agent, "--episodes", "3", "--out", str(out), *FAST]) == 0
+    metrics = rows(out / "metrics.csv")
+    assert list(metrics[0]) == [c for c in COLUMNS if c != "seconds"]
+    real = [r for r in metrics if r["model_episode"] == "0"]
+    assert [int(r["real_episode"]) for r in real] == [1, 2, 3]
+    steps = [int(r["env_steps"]) for r in real]
+    assert steps == sorted(steps) and steps[0] > 0
+    assert (out / "curve.png").stat().st_size > 0
+    state = json.loads((out / "checkpoint.json").read_text())
+    assert (out / state["tensors"]).exists() and state["agent"]["real_episodes"] == 3
+    logged = (out / "transitions.jsonl").read_text().splitlines()
+    assert len(logged) == state["transitions"] == sum(int(r["high_steps"]) for r in real)
+    assert (out / "rules.lp").exists() == (agent == "ilp")
+
+
+def test_same_seed_same_run(open_map, tmp_path):
+    for name in ("a", "b"):
+        assert main(["train", "--map", open_map, "--agent", "ilp", "--episodes", "3", "--seed", "4", "--out", str(tmp_path / name), *FAST]) == 0
+    assert rows(tmp_path / "a" / "metrics.csv") == rows(tmp_path / "b" / "metrics.csv")
+    assert (tmp_path / "a" / "transitions.jsonl").read_text() == (tmp_path / "b" / "transitions.jsonl").read_text()
+
+
+def test_existing_run_needs_resume(open_map, tmp_path):
+    args = ["train", "--map", open_map, "--agent", "hdqn", "--episodes", "1", "--out", str(tmp_path / "r"), *FAST]
+    assert main(args) == 0
+    assert main(args) == 2
+
+
+def test_resume_after_kill_loses_no_logged_transition(locked_map, tmp_path):
+    episodes = "12"
+    cmd = [sys.executable, "-m", "hilp", "train", "--map", locked_map, "--agent", "ilp", "--episodes", episodes, "--seed", "1", *FAST]
+    whole = tmp_path / "whole"
+    subprocess.run(cmd + ["--out", str(whole)], check=True, capture_output=True)
+    cut = tmp_path / "cut"
+    proc = subprocess.Popen(cmd + ["--out", str(cut)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        ck = cut / "checkpoint.json"
+        if ck.exists() and json.loads(ck.read_text())["agent"]["real_episodes"] >= 3:
+            break
+        time.sleep(0.01)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    done = json.loads((cut / "checkpoint.json").read_text())["agent"]["real_episodes"]
+    if done >= int(episodes):
+        pytest.skip("the run finished before it could be killed")
+    subprocess.run(cmd + ["--out", str(cut), "--resume"], check=True, capture_output=True)
+    assert rows(cut / "metrics.csv") == rows(whole / "metrics.csv")
+    assert (cut / "transitions.jsonl").read_text() == (whole / "transitions.jsonl").read_text()
+    assert (cut / "rules.lp").read_text() == (whole / "rules.lp").read_text()
+
+
+def test_rules_flag_starts_from_the_given_file(locked_map, tmp_path):
+    from hilp.logic.resources import shipped
+
+    out = tmp_path / "t"
+    assert main(["train", "--map", locked_map, "--agent", "ilp", "--episodes", "1", "--rules", str(shipped("room", "reference.lp")), "--out", str(out), *FAST]) == 0
+    text = (out / "rules.lp").read_text()
+    assert "reach_room(Y) :- cur_act(X,Y), lock(X,Y,C), has_key_color(C)." in text
+    assert main(["train", "--map", locked_map, "--agent", "hdqn", "--episodes", "1", "--rules", str(shipped("room", "reference.lp")), "--out", str(tmp_path / "h"), *FAST]) == 2
+
+
+def test_help_of_settings_comes_from_the_dataclass_comments(capsys):
+    with pytest.raises(SystemExit):
+        main(["train", "--help"])
+    text = capsys.readouterr().out
+    assert "ξ1: penalty for an unlearnable subtask" in text
+    assert "--option-eta" in text and "--ilp-model-episodes" in text
