@@ -20,8 +20,11 @@ known so far. A model episode stops, bootstrapping from Q, when it reaches a sub
 in a real episode (a room never entered): the model knows nothing of what lies beyond, and letting
 it play on there would teach the high level that the frontier is a dead end.
 
-Exploration: in real episodes the ε-greedy draw is among the subgoals on offer, as for ``hdqn``;
-the rules shape real behaviour only through the Q values that model episodes train.
+Exploration uses the rules: in a real episode an ε-draw is among the subgoals on offer that the
+current rules predict achievable (all of them while there are no rules, or none is predicted),
+except for a share ``try_unpredicted`` of draws among all the subgoals on offer, so that what the
+rules do not know yet (a first lock opened) still gets tried. The greedy choice is over every
+subgoal on offer, as for ``hdqn``.
 """
 
 from __future__ import annotations
@@ -39,6 +42,7 @@ from .rule_model import ModelConfig, RuleModel
 @dataclass(frozen=True)
 class ILPConfig:
     model_episodes: int = 4  # episodes in the learned model after each real episode (Algorithm 1 alternates 1:1)
+    try_unpredicted: float = 0.2  # share of real exploratory draws among subgoals the rules call unachievable
     model: ModelConfig = ModelConfig()
 
 
@@ -63,6 +67,15 @@ class ILPAgent(Hierarchy):
                 out.append(self.model_episode(episodes))
         return out
 
+    def choose(self, state: frozenset, offered: list, epsilon: float):
+        if self.model.n_rules and self.rng.random() < epsilon:
+            if self.rng.random() >= self.ilp.try_unpredicted:
+                feasible = [g for g, p in zip(offered, self.model.predict_many(state, offered)) if p.success]
+                if feasible:
+                    offered = feasible
+            return offered[int(self.rng.integers(len(offered)))]
+        return self.q.greedy(state, offered, self.rng)
+
     def model_episode(self, episodes: int) -> EpisodeResult:
         """One episode in the learned model: no environment step is taken."""
         d, c = self.domain, self.config
@@ -72,7 +85,7 @@ class ILPAgent(Hierarchy):
         out = EpisodeResult(True, False, 0.0, 0, 0, eps)
         for _ in range(c.t_max):
             offered = d.offered(state)
-            p = self.choose(state, offered, eps)
+            p = self.q.act(state, offered, eps, self.rng)
             here = current_subgoal(state, d.signature)
             pred = self.model.predict(state, p)
             done = goal in pred.next_state

@@ -28,6 +28,7 @@ def test_model_episode_queries_the_lp_rules_and_takes_no_env_step(locked_map):
         return p
 
     agent.model.simulator.simulate = spy
+    agent.model._cache.clear()  # real episodes already asked the rules (exploration); ask again
     agent.reached.add(atom("reach_room", 2))
     result = agent.model_episode(10)
     assert result.model and calls and result.high_steps == len(calls)
