@@ -31,7 +31,7 @@ def test_model_episode_queries_the_lp_rules_and_takes_no_env_step(locked_map):
     agent.model._cache.clear()  # real episodes already asked the rules (exploration); ask again
     agent.reached.add(atom("reach_room", 2))
     result = agent.model_episode(10)
-    assert result.model and calls and result.high_steps == len(calls)
+    assert result.model and 0 < len(calls) <= result.high_steps  # repeated queries come from the cache
     assert agent.env_steps == steps and domain.u.get_state() == world
     reference = Simulator(rules, domain.signature)
     for state, subgoal, p in calls:
