@@ -1,0 +1,118 @@
+"""Sample efficiency on the room train map: environment steps to 90 % success, per agent, over seeds.
+
+For every agent and seed it runs ``hilp train`` (in-process, through :class:`hilp.agents.train.Run`)
+into ``OUT/<agent>-<seed>/`` — an existing finished run is reused, an unfinished one resumed — and
+reads ``metrics.csv``: the first real episode after which the success rate over the last 20 real
+episodes reaches 90 % gives "env steps to 90 %" (a run that never gets there counts as not
+reaching it and is reported as such). Printed: mean and spread per agent, and each agent's mean as
+a ratio of ``hdqn``'s; the curves of every run are drawn into ``OUT/sample_efficiency.png``.
+
+    .venv/bin/python benchmarks/sample_efficiency.py --seeds 0 1 2 3 4 --episodes 300 --out runs/bench
+    .venv/bin/python benchmarks/sample_efficiency.py --agents ilp hdqn --jobs 2
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+THRESHOLD = 0.9
+
+
+def train_one(agent: str, seed: int, episodes: int, room_map: str, out: str) -> float:
+    from hilp.agents.hierarchy import AgentConfig
+    from hilp.agents.train import Run, TrainConfig, make_agent
+
+    cfg = TrainConfig(env="room", map=room_map, agent=agent, episodes=episodes, seed=seed)
+    a = make_agent(cfg, AgentConfig())
+    run = Run(a, cfg, out)
+    start = time.perf_counter()
+    run.start(resume=True)
+    run.train()
+    return time.perf_counter() - start
+
+
+def steps_to_threshold(metrics_path) -> tuple:
+    """(env steps when the last-20 success rate first reaches 90 %, or None; real episodes; final rate)."""
+    from hilp.agents.train import read_metrics
+
+    rows = [r for r in read_metrics(metrics_path) if r["model_episode"] == "0"]
+    for r in rows:
+        if int(r["real_episode"]) >= 20 and float(r["success_rate_20"]) >= THRESHOLD:
+            return int(r["env_steps"]), int(r["real_episode"]), float(rows[-1]["success_rate_20"])
+    return None, len(rows), float(rows[-1]["success_rate_20"]) if rows else 0.0
+
+
+def plot(runs: dict, png: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from hilp.agents.train import read_metrics
+
+    colors = {"ilp": "tab:blue", "hdqn": "tab:orange", "sdrl": "tab:green"}
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for (agent, seed), path in sorted(runs.items()):
+        rows = [r for r in read_metrics(Path(path) / "metrics.csv") if r["model_episode"] == "0"]
+        ax.plot([int(r["env_steps"]) for r in rows], [float(r["success_rate_20"]) for r in rows], color=colors.get(agent), alpha=0.6,
+                label=agent if seed == min(s for a, s in runs if a == agent) else None)
+    ax.axhline(THRESHOLD, color="grey", lw=0.8, ls="--")
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel("success, last 20 real episodes")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(png, dpi=100)
+    plt.close(fig)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--agents", nargs="+", default=["ilp", "hdqn"], help="agents to compare (default ilp hdqn)")
+    p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2, 3, 4], help="seeds (default 0-4)")
+    p.add_argument("--episodes", type=int, default=300, help="real episodes per run (default 300)")
+    p.add_argument("--map", default="train", help="room map (default train)")
+    p.add_argument("--out", default="runs/sample_efficiency", help="folder for the runs and the plot")
+    p.add_argument("--jobs", type=int, default=1, help="runs in parallel (default 1)")
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    jobs = [(a, s) for a in args.agents for s in args.seeds]
+    paths = {(a, s): out / f"{a}-{s}" for a, s in jobs}
+    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+        futures = {job: pool.submit(train_one, job[0], job[1], args.episodes, args.map, str(paths[job])) for job in jobs}
+        for f in futures.values():
+            f.result()
+    from hilp.agents.train import read_metrics
+
+    seconds = {job: float(read_metrics(paths[job] / "metrics.csv")[-1]["seconds"]) for job in jobs}
+    print(f"room:{args.map}, {args.episodes} real episodes, seeds {' '.join(map(str, args.seeds))}; env steps to {THRESHOLD:.0%} success over the last 20 real episodes")
+    means = {}
+    for agent in args.agents:
+        found, per_seed = [], []
+        for s in args.seeds:
+            steps, eps, final = steps_to_threshold(paths[(agent, s)] / "metrics.csv")
+            per_seed.append(f"seed {s}: {steps if steps is not None else 'not reached'} (episode {eps}, final {final:.2f}, {seconds[(agent, s)]:.0f} s)")
+            if steps is not None:
+                found.append(steps)
+        if found:
+            means[agent] = statistics.mean(found)
+            spread = statistics.stdev(found) if len(found) > 1 else 0.0
+            print(f"{agent:5s} reached by {len(found)}/{len(args.seeds)} seeds: mean {means[agent]:.0f} ± {spread:.0f} env steps")
+        else:
+            print(f"{agent:5s} reached by 0/{len(args.seeds)} seeds")
+        for line in per_seed:
+            print("      " + line)
+    if "hdqn" in means:
+        for agent, m in means.items():
+            print(f"ratio {agent}/hdqn: {m / means['hdqn']:.2f}")
+    plot(paths, out / "sample_efficiency.png")
+    print(f"curves: {out / 'sample_efficiency.png'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
