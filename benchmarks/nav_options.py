@@ -23,6 +23,8 @@ with other jobs; evaluation: 30 episodes, deterministic policy):
 | mean steps of a success at 200k | 160 | 206 |
 | training env steps/s | about 1,300 | about 950 |
 
+A second run of the shared option (``--mode shared --seed 1 --steps 140000 --every 35000``):
+0.57 on connect pairs at 35k steps, 1.00 from 70k on; test1 / test2 1.00 / 1.00 on connect pairs.
 "All pairs" includes targets the oracle cannot reach within T_s either (no ``connect``).
 """
 
