@@ -169,7 +169,7 @@ class LearningSubtasks(Subtasks):
         super().__init__(env, trials=trials, budget=budget)
         self.learn = learn
 
-    def _trial(self, target: int, policy) -> tuple:
+    def trial(self, target: int, policy) -> tuple:
         res = policy.run_trial(self.env, target, self.budget, learn=self.learn)
         return res.steps, res.reward, res.success
 

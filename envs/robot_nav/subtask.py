@@ -58,7 +58,7 @@ class Subtasks:
         for trial in range(1, self.trials + 1):
             if trial > 1:
                 env.restore(saved)
-            used, got, success = self._trial(target, policy)
+            used, got, success = self.trial(target, policy)
             steps += used
             reward += got
             if success:
@@ -71,7 +71,11 @@ class Subtasks:
         after = env.symbolic_state()
         return Outcome(Transition(before, goal_atom, after, True, reward, steps), env.solved, trial)
 
-    def _trial(self, target: int, policy) -> tuple:
+    def trial(self, target: int, policy) -> tuple:
+        """One trial toward circle ``target`` from the current world: (steps, reward, success).
+
+        The override point for options that run their own loop (a learning option, say).
+        """
         env = self.env
         policy.start(env, target)
         reward = 0.0
