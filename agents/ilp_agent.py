@@ -32,7 +32,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Optional
 
-from hilp.logic.rulefile import RuleFile, render
+from hilp.logic.rulefile import RuleFile
 from hilp.logic.transitions import current_subgoal
 
 from .hierarchy import AgentConfig, EpisodeResult, Hierarchy
@@ -107,7 +107,7 @@ class ILPAgent(Hierarchy):
         return out
 
     def rules_text(self) -> Optional[str]:
-        return render(self.model.rules)
+        return self.model.text
 
     @property
     def n_rules(self) -> int:

@@ -25,7 +25,8 @@ from dataclasses import dataclass
 from typing import Iterable, Optional
 
 from hilp.logic.check import next_state_ok, precondition_ok
-from hilp.logic.rulefile import RuleFile, render, rules_from_text, write_rules
+from hilp.logic.fileio import atomic_write_text
+from hilp.logic.rulefile import RuleFile, render, rules_from_text
 from hilp.logic.signature import Signature
 from hilp.logic.simulate import Prediction, Query, Simulator
 from hilp.logic.transitions import Transition, transition_from_json
@@ -62,8 +63,9 @@ class RuleModel:
         self.last_fit_episode = -(10**9)
         self._set_rules(rules if rules is not None else RuleFile())
 
-    def _set_rules(self, rules: RuleFile) -> None:
+    def _set_rules(self, rules: RuleFile, text: Optional[str] = None) -> None:
         self.rules = rules
+        self.text = render(rules) if text is None else text  # as learned, with the learner's comments
         self.simulator = Simulator(rules, self.signature)
         self._cache: dict = {}
 
@@ -133,12 +135,12 @@ class RuleModel:
         return [self._cache[(state, g)] for g in subgoals]
 
     def export(self, path, header: str = "") -> None:
-        write_rules(path, self.rules, header)
+        atomic_write_text(path, header + self.text)
 
     # -- checkpoints -----------------------------------------------------------------------------
     def to_json(self) -> dict:
         return {
-            "rules": render(self.rules),
+            "rules": self.text,
             "buffer": [[t.to_json(), n] for t, n in self.counts.items()],
             "pending": self.pending,
             "pending_successes": self.pending_successes,
@@ -147,7 +149,7 @@ class RuleModel:
         }
 
     def load_json(self, d: dict) -> None:
-        self._set_rules(rules_from_text(d["rules"], self.signature, "<checkpoint rules>"))
+        self._set_rules(rules_from_text(d["rules"], self.signature, "<checkpoint rules>"), d["rules"])
         self.counts = {transition_from_json(obj, self.signature, Where("<checkpoint>")): n for obj, n in d["buffer"]}
         self.pending, self.pending_successes = d["pending"], d["pending_successes"]
         self.fits, self.last_fit_episode = d["fits"], d["last_fit_episode"]

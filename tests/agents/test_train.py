@@ -55,10 +55,12 @@ def test_existing_run_needs_resume(open_map, tmp_path):
 def test_resume_after_kill_loses_no_logged_transition(locked_map, tmp_path):
     episodes = "12"
     cmd = [sys.executable, "-m", "hilp", "train", "--map", locked_map, "--agent", "ilp", "--episodes", episodes, "--seed", "1", *FAST]
+    # The learner's output depends on set iteration order, so both processes get one hash seed.
+    env = dict(os.environ, PYTHONHASHSEED="0")
     whole = tmp_path / "whole"
-    subprocess.run(cmd + ["--out", str(whole)], check=True, capture_output=True)
+    subprocess.run(cmd + ["--out", str(whole)], check=True, capture_output=True, env=env)
     cut = tmp_path / "cut"
-    proc = subprocess.Popen(cmd + ["--out", str(cut)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(cmd + ["--out", str(cut)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
     deadline = time.time() + 60
     while time.time() < deadline:
         ck = cut / "checkpoint.json"
@@ -70,7 +72,7 @@ def test_resume_after_kill_loses_no_logged_transition(locked_map, tmp_path):
     done = json.loads((cut / "checkpoint.json").read_text())["agent"]["real_episodes"]
     if done >= int(episodes):
         pytest.skip("the run finished before it could be killed")
-    subprocess.run(cmd + ["--out", str(cut), "--resume"], check=True, capture_output=True)
+    subprocess.run(cmd + ["--out", str(cut), "--resume"], check=True, capture_output=True, env=env)
     assert rows(cut / "metrics.csv") == rows(whole / "metrics.csv")
     assert (cut / "transitions.jsonl").read_text() == (whole / "transitions.jsonl").read_text()
     assert (cut / "rules.lp").read_text() == (whole / "rules.lp").read_text()
