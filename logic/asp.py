@@ -38,7 +38,7 @@ def symbol_to_term(sym: clingo.Symbol) -> Term:
 
 
 def parse_atom(text: str, where: Where | str = "<input>") -> Atom:
-    """A ground atom from any spelling clingo's term parser accepts (``lock(1, 2, red)``).
+    """A ground atom from any spelling clingo's term parser accepts (``edge(1, 2, a)``).
 
     Successful parses are cached by text: logs repeat the same atoms on every line.
     """

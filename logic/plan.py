@@ -81,7 +81,7 @@ def encoding(rules: RuleFile, signature: Signature) -> str:
 def plan(rules: RuleFile, signature: Signature, state: Iterable[Atom], goal: Sequence[Atom], *, horizon: int = 10, offer: Optional[Sequence[Atom]] = None) -> Optional[Plan]:
     """The shortest plan (at most ``horizon`` steps) after which every goal atom holds; None if none.
 
-    A goal atom is a subgoal atom (where the robot must end) or any other atom of the state.
+    A goal atom is a subgoal atom (where the agent must end) or any other atom of the state.
     """
     state = frozenset(state)
     current, rest = contract.split_state(state, signature)

@@ -217,7 +217,7 @@ def canonical(c: Clause, types: Optional[dict] = None, first: tuple = ()) -> Cla
     equal shape (bounded), the smallest text wins. The *display*: from the key alone, literals of
     the predicates in ``first`` (the root literal: ``cur_act``, the subgoal) lead, and variables are
     named by first appearance per type: the first type met gets X, Y, Z, ...; another type its
-    initial (C, D, ... for ``color``). So equal keys print equally, and rules read as one writes them.
+    initial (T, U, ... for a type ``thing``). So equal keys print equally, and rules read as one writes them.
     """
     head_vars: dict[Var, int] = {}
     for v in variables_of(head_target(c)):

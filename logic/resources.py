@@ -12,7 +12,7 @@ from .errors import InputError
 
 
 def shipped(domain: str, *parts: str) -> Path:
-    """Path of a shipped file, e.g. ``shipped("room", "reference.lp")`` or ``shipped("room", "maps", "train.txt")``.
+    """Path of a shipped file, e.g. ``shipped(domain, "reference.lp")`` or ``shipped(domain, "maps", "train.txt")``.
 
     The package is installed as plain files (not zipped), so the traversable is a real path.
     """

@@ -1,7 +1,7 @@
 """Terms, atoms, literals and clauses: small immutable values that print as clingo text.
 
 Printing is canonical: ``str(atom)`` of a ground atom is exactly what clingo prints for the same
-symbol (``lock(1,2,red)``, ``visited_red``), so atom strings in logs, sets and tensors agree with
+symbol (``edge(1,2,a)``, ``done_a``), so atom strings in logs, sets and tensors agree with
 clingo's models. Rules print as ``head :- lit, lit.`` with ``, `` between body literals.
 
 Parsing text into these values lives in :mod:`hilp.logic.parse` (clingo's own parser).
@@ -18,7 +18,7 @@ _SYMBOLIC = re.compile(r"_*[a-z][A-Za-z0-9_']*\Z")
 
 @dataclass(frozen=True, slots=True, order=True)
 class Var:
-    """A logic variable (``X``, ``Room``); ``_`` alone is clingo's anonymous variable."""
+    """A logic variable (``X``, ``Place``); ``_`` alone is clingo's anonymous variable."""
 
     name: str
 
@@ -42,7 +42,7 @@ class Const:
 
 @dataclass(frozen=True, slots=True, order=True)
 class Atom:
-    """``pred(arg, ...)``; also a compound term inside another atom (``del(has_key_color(red))``).
+    """``pred(arg, ...)``; also a compound term inside another atom (``del(holds(a))``).
 
     The empty predicate name is a tuple term, as in clingo: ``(a,b)``, ``(a,)``. Atoms live in
     many sets and are printed into many programs, so the hash and the text are computed once.
@@ -200,7 +200,7 @@ def substitute(item, mapping: dict):
 
 
 def as_atom(term: Term):
-    """``term`` read as an atom: a function term, or a bare name (``visited_red``); else None.
+    """``term`` read as an atom: a function term, or a bare name (``done_a``); else None.
 
     Inside an atom a zero-arity name is a :class:`Const`; where an atom is expected (a head, a
     body literal, the argument of ``del``) the same name is the zero-arity atom.
@@ -222,7 +222,7 @@ def constant(value: Union[int, str]) -> Const:
 
 
 def atom(pred: str, *args: Union[int, str, Term]) -> Atom:
-    """Build an atom from Python values: ``atom("lock", 1, 2, "red")``; capitalised strings are variables."""
+    """Build an atom from Python values: ``atom("edge", 1, 2, "a")``; capitalised strings are variables."""
     terms = []
     for a in args:
         if isinstance(a, (Var, Const, Atom)):
