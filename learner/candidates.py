@@ -28,7 +28,7 @@ from .coverage import Examples, cover
 @dataclass(frozen=True)
 class SearchSettings:
     beam: int = 5  # inconsistent clauses refined per level
-    keep: int = 12  # consistent clauses kept per level (most positives first)
+    keep: int = 48  # consistent clauses kept per level (most positives first)
 
 
 @dataclass
@@ -84,31 +84,62 @@ def search(
         grown = np.zeros(len(labels), dtype=bool)  # ids only grow (new negatives)
         grown[: len(explained)] = explained
         explained = grown
-        consistent, parents = [], []
+        consistent, inconsistent = [], []
         for c, ids in zip(safe, coverage):
             p = float(weights[ids[wanted[ids]]].sum())
             if p <= 0:
                 continue
             n = float(weights[ids[labels[ids] == 0]].sum())
             entry = (-precision(p, n), -p, len(c.body), str(c))
-            (parents if n > 0 else consistent).append((entry, Candidate(c, ids)))
+            (inconsistent if n > 0 else consistent).append((entry, n, Candidate(c, ids)))
         consistent.sort(key=lambda e: e[0])
-        parents.sort(key=lambda e: e[0])
-        found.extend(cand for _, cand in consistent[: settings.keep])
-        for _, cand in consistent[: settings.keep]:
+        kept = _diverse([(e, cand) for e, _, cand in consistent], settings.keep, wanted & ~explained)
+        found.extend(kept)
+        for cand in kept:
             explained[cand.ids] = True
-        if not (wanted & ~explained).any():
-            found.extend(cand for _, cand in parents[: settings.beam])
-            break  # every wanted positive has a clause that derives no negative: deeper adds nothing
-        chosen = [cand.clause for _, cand in parents[: settings.beam]]
-        found.extend(cand for _, cand in parents[: settings.beam])
+        # Refine for the positives still unexplained: rank by precision on those.
+        open_ = wanted & ~explained
+        parents = []
+        for entry, n, cand in inconsistent:
+            p = float(weights[cand.ids[open_[cand.ids]]].sum())
+            if p > 0:
+                parents.append(((-precision(p, n), -p) + entry[2:], cand))
+        parents.sort(key=lambda e: e[0])
         unsafe = sorted((c for c in frontier if not c.is_safe()), key=str)[: settings.beam]
+        if not parents and not unsafe:
+            # every wanted positive has a clause that derives no negative: deeper adds nothing
+            found.extend(cand for _, _, cand in sorted(inconsistent, key=lambda e: e[0])[: settings.beam])
+            break
+        picked = _diverse(parents, settings.beam, open_)
+        chosen = [cand.clause for cand in picked]
+        found.extend(picked)
         frontier = _children(refine, chosen + unsafe, seen)
         if not unsafe:
             w = np.asarray(examples.world, dtype=np.int64)
-            hit = [w[cand.ids] for _, cand in parents[: settings.beam]]
+            hit = [w[cand.ids] for cand in picked]
             where = np.unique(np.concatenate(hit)) if hit else where[:0]
     return found
+
+
+def _diverse(ranked: list, beam: int, open_: np.ndarray) -> list[Candidate]:
+    """The ``beam`` best, then (up to ``beam`` more) the best clause for each unexplained
+    positive that none of those derives.
+
+    So a positive that the common clauses miss gets a clause refined for it — also when noise makes
+    that clause less precise than the refinements of a common one.
+    """
+    out = [cand for _, cand in ranked[:beam]]
+    covered = np.zeros(len(open_), dtype=bool)
+    for cand in out:
+        covered[cand.ids] = True
+    for _, cand in ranked[beam:]:
+        if len(out) >= 2 * beam:
+            break
+        fresh = open_[cand.ids] & ~covered[cand.ids]
+        if fresh.any():
+            out.append(cand)
+            covered[cand.ids] = True
+    return out
 
 
 def _children(refine: Callable[[Clause], list], parents: Iterable[Clause], seen: set) -> list[Clause]:

@@ -60,8 +60,11 @@ def crisp_errors(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, co
     return float(weights[fired != (labels == 1)].sum())
 
 
-def extract(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, clauses: list[Clause], slot_weights: np.ndarray) -> list[Chosen]:
-    """The crisp program: argmax per slot, then clauses that change nothing on the data dropped."""
+def extract(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, clauses: list[Clause], slot_weights: np.ndarray, miss_cost: float = 1.0) -> list[Chosen]:
+    """The crisp program: argmax per slot, then clauses that change nothing on the data dropped.
+
+    Crisp errors count a missed positive ``miss_cost`` times a wrongly derived negative.
+    """
     n_cand = len(clauses)
     picks: dict[int, float] = {}
     for row in slot_weights:
@@ -69,14 +72,14 @@ def extract(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, clauses
         if j < n_cand and matrix[:, j].any():
             picks[j] = max(picks.get(j, 0.0), float(row[j]))
     columns = sorted(picks)
-    base = crisp_errors(matrix, labels, weights, columns)
     pos, neg = labels == 1, labels == 0
 
     def size(j: int) -> tuple:
         return (float(weights[matrix[:, j]].sum()), simplicity(clauses[j]))
 
-    columns = prune(matrix, labels, weights, columns, size)
-    columns = polish(matrix, labels, weights, clauses, columns, size)
+    cost = weights * np.where(labels == 1, miss_cost, 1.0)
+    columns = prune(matrix, labels, cost, columns, size)
+    columns = polish(matrix, labels, cost, clauses, columns, size)
     out = []
     for j in columns:
         fired = matrix[:, j]
@@ -96,40 +99,61 @@ def prune(matrix, labels, weights, columns: list[int], size) -> list[int]:
 
 
 def polish(matrix, labels, weights, clauses: list[Clause], columns: list[int], size, rounds: int = 20) -> list[int]:
-    """Swap a clause for another candidate while that makes no more errors and a simpler program.
+    """Local search on the crisp program while its cost (errors, clauses, simplicity) falls.
 
     Weights that fit the data equally well may spread a rule over two specific clauses where one
-    general clause says the same, or stop with a slot on a clause that covers little; this local
-    search on the crisp program (add a clause, or swap one, while the cost falls) finishes the job.
+    general clause says the same, settle on one general clause where several specific ones are
+    right, or leave a slot on a clause that covers little. Moves: add a clause; swap one for
+    another; drop one and greedily add more specific clauses that repair what it covered.
     """
     def cost(cols: list[int]) -> tuple:
         return (round(crisp_errors(matrix, labels, weights, cols), 9), len(cols), tuple(sorted(simplicity(clauses[j]) for j in cols)))
 
     order = sorted(range(len(clauses)), key=lambda k: simplicity(clauses[k]))
     best = cost(columns)
-    for _ in range(rounds):
-        improved = False
-        for k in order:  # add a clause that removes errors
+
+    def moves():
+        for k in order:
             if k not in columns:
-                trial = prune(matrix, labels, weights, sorted(columns + [k]), size)
-                c = cost(trial)
-                if c < best:
-                    columns, best, improved = trial, c, True
-                    break
-        for j in list(columns) if not improved else ():
+                yield sorted(columns + [k])
+        for j in columns:
+            rest = [x for x in columns if x != j]
+            inside = ~(matrix & ~matrix[:, [j]]).any(axis=0)  # clauses more specific than j on the data
+            inside[j] = False
+            yield greedy(matrix, labels, weights, rest, order, allowed=inside)
             for k in order:
-                if k in columns:
-                    continue
-                trial = prune(matrix, labels, weights, sorted([x for x in columns if x != j] + [k]), size)
-                c = cost(trial)
-                if c < best:
-                    columns, best, improved = trial, c, True
-                    break
-            if improved:
+                if k not in columns:
+                    yield sorted(rest + [k])
+
+    for _ in range(rounds):
+        for trial in moves():
+            trial = prune(matrix, labels, weights, trial, size)
+            c = cost(trial)
+            if c < best:
+                columns, best = trial, c
                 break
-        if not improved:
+        else:
             break
     return columns
+
+
+def greedy(matrix, labels, weights, columns: list[int], order: list[int], allowed=None) -> list[int]:
+    """Add, one at a time, the (allowed) clause that removes the most crisp error, while one does."""
+    columns = list(columns)
+    fired = matrix[:, columns].any(axis=1) if columns else np.zeros(len(labels), dtype=bool)
+    signed = np.where(labels == 1, -1.0, 1.0) * weights  # change in error when a row starts firing
+    rank = np.empty(len(order), dtype=np.int64)
+    rank[order] = np.arange(len(order))
+    while True:
+        delta = matrix[~fired].T.astype(np.float64) @ signed[~fired]
+        delta[columns] = np.inf
+        if allowed is not None:
+            delta[~allowed] = np.inf
+        k = int(np.lexsort((rank, delta))[0])
+        if not delta[k] < -1e-9:
+            return sorted(columns)
+        columns.append(k)
+        fired |= matrix[:, k]
 
 
 def commented(ch: Chosen, total_positives: float) -> Clause:

@@ -44,6 +44,10 @@ class Settings:
     rounds: int = 3  # refine-and-retrain rounds after the first fit
     sample: int = 250  # worlds per task that the search grounds candidates on
     max_slots: int = 12
+    # A missed positive costs this many wrongly derived negatives, in training and in the crisp
+    # program: the noise hilp expects (`hilp record --noise`) turns successes into failures, never
+    # the reverse, so a logged success is certain and a logged failure may be noise.
+    miss_cost: float = 3.0
     search: SearchSettings = SearchSettings()
     train: TrainSettings = TrainSettings()
 
@@ -116,6 +120,7 @@ class TaskLearner:
         self.rounds = 0
         self.rng = np.random.default_rng(settings.seed)
         self._refined: dict[str, list] = {}
+        self.searched = 0  # worlds the last search from the roots saw
 
     def refine(self, c: Clause) -> list:
         """One refinement step, memoised: rounds refine the same clauses again."""
@@ -127,15 +132,23 @@ class TaskLearner:
 
     # -- candidates ------------------------------------------------------------------------------
     def sample(self, must: Sequence[int] = ()) -> list[int]:
-        n = len(self.task)
-        if n <= self.settings.sample:
+        """Worlds for a search: those with positives first (they are scarce), then others, at
+        least half of the sample each where there are enough; plus the ``must`` worlds."""
+        n, size = len(self.task), self.settings.sample
+        if n <= size:
             return list(range(n))
-        pick = set(self.rng.choice(n, size=self.settings.sample, replace=False).tolist())
-        pick.update(list(must)[: self.settings.sample])
+        has = np.asarray([bool(p) for p in self.task.positives])
+        pos, neg = np.flatnonzero(has), np.flatnonzero(~has)
+        n_pos = min(len(pos), size - min(len(neg), size // 2))
+        n_neg = min(len(neg), size - n_pos)
+        pick = set(self.rng.choice(pos, size=n_pos, replace=False).tolist()) if n_pos else set()
+        pick |= set(self.rng.choice(neg, size=n_neg, replace=False).tolist()) if n_neg else set()
+        pick.update(list(must)[:size])
         return sorted(pick)
 
     def grow(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None) -> int:
         """Search from ``roots`` (focused on ``focus`` positives); returns how many clauses are new."""
+        self.examples.sync()
         must = np.asarray(self.examples.world)[focus].tolist() if focus is not None and len(focus) else ()
         found = search(self.refiner, roots, self.examples, self.sample(must), self.settings.search, focus, refine=self.refine)
         new = [c.clause for c in found if str(c.clause) not in self.pool]
@@ -176,10 +189,11 @@ class TaskLearner:
             self.program = []
             return self.program
         rows, y, w = compress(m, labels, weights)
-        slots = min(self.settings.max_slots, cover_estimate(rows, y, w) + 2)
-        result = fit(rows.astype(np.float32), y, w, slots, self.settings.seed, self.settings.train)
+        cost = w * np.where(y == 1, self.settings.miss_cost, 1.0)
+        slots = min(self.settings.max_slots, cover_estimate(rows, y, cost) + 2)
+        result = fit(rows.astype(np.float32), y, cost, slots, self.settings.seed, self.settings.train)
         self.epochs += result.epochs
-        self.program = extract(rows, y, w, clauses, result.weights)
+        self.program = extract(rows, y, w, clauses, result.weights, self.settings.miss_cost)
         return self.program
 
     def unexplained(self) -> tuple[np.ndarray, list[Clause]]:
@@ -196,8 +210,9 @@ class TaskLearner:
 
     def learn(self, progress: Optional[Callable[[str], None]] = None) -> list[Chosen]:
         """First search and fit, then bounded rounds of refinement on what stays unexplained."""
-        if not self.pool:
+        if len(self.task) > self.searched:  # new worlds since the last search from the roots
             self.grow(self.roots)
+            self.searched = len(self.task)
         program = self.fit()
         for r in range(self.settings.rounds):
             missed, wrong = self.unexplained()
