@@ -56,12 +56,15 @@ def search(
     focus: Optional[np.ndarray] = None,
     seen: Optional[set] = None,
     refine: Optional[Callable[[Clause], list]] = None,
+    all_children: bool = False,
 ) -> list[Candidate]:
     """Candidates reachable from ``roots``, refined where they derive negatives.
 
     ``focus``: ids of the positives that matter (the unexplained ones); by default all positives.
     ``seen``: texts of clauses already generated (updated), so that repeated searches add only new ones.
     ``refine``: the one-step refinement (default ``refiner.refine``; the learner passes a memoised one).
+    ``all_children``: keep every refinement of the roots that derives a wanted positive (the roots
+    are clauses that derive negatives; each refinement that excludes some is worth weighing).
     Refinements derive a subset of what their parent derives, so each level is grounded only on
     the worlds where a clause refined at the level before derives something.
     """
@@ -71,7 +74,9 @@ def search(
     found: list[Candidate] = []
     where = np.asarray(sorted(worlds), dtype=np.int64)
     explained = np.zeros(0, dtype=bool)  # wanted positives derived by a consistent candidate
+    level = 0
     while frontier:
+        level += 1
         safe = [c for c in frontier if c.is_safe()]
         coverage = cover(examples, safe, where)
         labels, weights = examples.labels(), examples.weights()
@@ -113,6 +118,8 @@ def search(
         picked = _diverse(parents, settings.beam, open_)
         chosen = [cand.clause for cand in picked]
         found.extend(picked)
+        if all_children and level == 2:
+            found.extend(cand for _, _, cand in inconsistent)
         frontier = _children(refine, chosen + unsafe, seen)
         if not unsafe:
             w = np.asarray(examples.world, dtype=np.int64)

@@ -146,11 +146,11 @@ class TaskLearner:
         pick.update(list(must)[:size])
         return sorted(pick)
 
-    def grow(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None) -> int:
+    def grow(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None, all_children: bool = False) -> int:
         """Search from ``roots`` (focused on ``focus`` positives); returns how many clauses are new."""
         self.examples.sync()
         must = np.asarray(self.examples.world)[focus].tolist() if focus is not None and len(focus) else ()
-        found = search(self.refiner, roots, self.examples, self.sample(must), self.settings.search, focus, refine=self.refine)
+        found = search(self.refiner, roots, self.examples, self.sample(must), self.settings.search, focus, refine=self.refine, all_children=all_children)
         new = [c.clause for c in found if str(c.clause) not in self.pool]
         for c in new:
             self.pool[str(c)] = c
@@ -220,7 +220,7 @@ class TaskLearner:
             if len(missed):
                 new += self.grow(self.roots, focus=missed)
             if wrong:
-                new += self.grow(wrong)
+                new += self.grow(wrong, all_children=True)
             if not new:
                 break
             self.rounds += 1
