@@ -263,7 +263,7 @@ def _placeholders(head: Atom, lits: list[Literal], comps: list[Comparison], head
             if v not in mapping:
                 mapping[v] = Var(f"V{len(mapping)}")
     new_lits = [substitute(l, mapping) for l in lits]
-    new_comps = sorted((_ordered(substitute(x, mapping)) for x in comps), key=str)
+    new_comps = sorted({_ordered(substitute(x, mapping)) for x in comps}, key=str)  # unification can make two equal
     key = Clause(substitute(head, mapping), tuple(new_lits) + tuple(new_comps))
     return key, {ph: orig for orig, ph in mapping.items()}
 
@@ -289,7 +289,7 @@ def _display(key: Clause, types: dict, first: tuple) -> Clause:
     for v in order:
         names[v] = Var(_fresh_name(types.get(v, "any"), primary, used))
         used.add(names[v].name)
-    new_comps = sorted((_ordered(substitute(x, names)) for x in comps), key=str)
+    new_comps = sorted({_ordered(substitute(x, names)) for x in comps}, key=str)
     body = tuple(substitute(l, names) for l in lead + rest) + tuple(new_comps)
     return Clause(substitute(key.head, names), body)
 
