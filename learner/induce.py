@@ -16,13 +16,13 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable, Optional, Sequence
 
 import numpy as np
 
 from hilp.logic.check import next_state_ok, precondition_ok, predict
-from hilp.logic.refinement import PRECONDITION, Refiner
+from hilp.logic.refinement import PRECONDITION, Refiner, head_target
 from hilp.logic.rulefile import RuleFile
 from hilp.logic.signature import Signature
 from hilp.logic.simulate import Simulator
@@ -32,7 +32,7 @@ from hilp.logic.transitions import Transition
 from .candidates import SearchSettings, search
 from .coverage import Examples, cover
 from .examples import Task, build_tasks
-from .extract import Chosen, commented, distinct_columns, extract
+from .extract import Chosen, commented, distinct_columns, extract, simplicity
 from .model import TrainSettings, compress, fit
 
 log = logging.getLogger(__name__)
@@ -184,7 +184,6 @@ class TaskLearner:
         labels, weights = self.examples.labels(), self.examples.weights()
         keep = distinct_columns(full, clauses)
         m, clauses = full[:, keep], [clauses[j] for j in keep]
-        self._last = (m, labels, {str(c): j for j, c in enumerate(clauses)})
         if not clauses:
             self.program = []
             return self.program
@@ -193,18 +192,46 @@ class TaskLearner:
         slots = min(self.settings.max_slots, cover_estimate(rows, y, cost) + 2)
         result = fit(rows.astype(np.float32), y, cost, slots, self.settings.seed, self.settings.train)
         self.epochs += result.epochs
-        self.program = extract(rows, y, w, clauses, result.weights, self.settings.miss_cost)
+        self.program = [self.reduce(ch) for ch in extract(rows, y, w, clauses, result.weights, self.settings.miss_cost)]
         return self.program
+
+    def reduce(self, ch: Chosen) -> Chosen:
+        """The clause with every body item dropped that changes nothing it derives on the data.
+
+        Search may reach a right clause only through a longer one (``lock(X,Y,C), lock(Y,X,C)``
+        where the data always holds both); dropping what is redundant gives the clause a person
+        would write. The root literals (``cur_act``, the subgoal, the deleted atom) stay.
+        """
+        clause, ids = ch.clause, self.coverage[str(ch.clause)]
+        changed = True
+        while changed:
+            changed = False
+            shorter = [self.refiner.canonical(Clause(clause.head, clause.body[:i] + clause.body[i + 1 :])) for i in range(len(clause.body))]
+            shorter = [c for c in shorter if c.is_safe() and self._keeps_root(c)]
+            same = [(c, got) for c, got in zip(shorter, cover(self.examples, shorter, range(len(self.task)))) if np.array_equal(got, ids)]
+            if same:
+                clause, got = min(same, key=lambda e: simplicity(e[0]))
+                self.pool.setdefault(str(clause), clause)
+                self.coverage[str(clause)] = got
+                changed = True
+        return replace(ch, clause=clause)
+
+    def _keeps_root(self, c: Clause) -> bool:
+        preds = {a.pred for a in c.body_atoms()}
+        root = "cur_act" if self.task.target.part == PRECONDITION else self.refiner.signature.subgoal.name
+        if root not in preds:
+            return False
+        return not self.task.target.delete or head_target(c) in set(c.body_atoms())
 
     def unexplained(self) -> tuple[np.ndarray, list[Clause]]:
         """(ids of positives the program misses, the program's clauses that derive negatives)."""
-        m, labels, columns = self._last
+        labels = self.examples.labels()
         fired = np.zeros(len(labels), dtype=bool)
         wrong = []
         for ch in self.program:
-            col = m[:, columns[str(ch.clause)]]
-            fired |= col
-            if (col & (labels == 0)).any():
+            ids = self.coverage[str(ch.clause)]
+            fired[ids] = True
+            if (labels[ids] == 0).any():
                 wrong.append(ch.clause)
         return np.flatnonzero((labels == 1) & ~fired), wrong
 
