@@ -1,0 +1,56 @@
+"""The torch weights and the crisp program, on small hand-made coverage matrices."""
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from hilp.learner.extract import distinct_columns, extract, simplicity
+from hilp.learner.model import compress, fit
+from hilp.logic.parse import parse_program
+
+
+def clauses(text):
+    return list(parse_program("#program precondition.\n" + text, "<t>").parts["precondition"])
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.tuples(st.lists(st.booleans(), min_size=3, max_size=3), st.booleans(), st.integers(1, 5)), min_size=1, max_size=30))
+def test_compress_keeps_the_weight_of_every_row_and_label(rows):
+    m = np.array([r for r, _, _ in rows], dtype=bool)
+    y = np.array([int(l) for _, l, _ in rows], dtype=np.int8)
+    w = np.array([float(c) for _, _, c in rows])
+    cm, cy, cw = compress(m, y, w)
+    assert cw.sum() == w.sum()
+    for row, label in {(tuple(r), int(l)) for r, l, _ in rows}:
+        want = sum(c for r, l, c in rows if tuple(r) == row and int(l) == label)
+        got = cw[[tuple(x) == row and lab == label for x, lab in zip(cm.tolist(), cy.tolist())]].sum()
+        assert got == want
+
+
+def test_weights_pick_the_two_clauses_that_explain_the_data():
+    # columns: a (first half of the positives), b (second half), c (everything, also negatives)
+    m = np.array([[1, 0, 1], [1, 0, 1], [0, 1, 1], [0, 1, 1], [0, 0, 1], [0, 0, 1]], dtype=bool)
+    y = np.array([1, 1, 1, 1, 0, 0], dtype=np.int8)
+    w = np.ones(6)
+    result = fit(m.astype(np.float32), y, w, slots=3, seed=0)
+    cs = clauses("g(Y) :- cur_act(X,Y), a(Y).\ng(Y) :- cur_act(X,Y), b(Y).\ng(Y) :- cur_act(X,Y).\n")
+    program = extract(m, y, w, cs, result.weights)
+    assert sorted(str(ch.clause) for ch in program) == sorted(str(c) for c in cs[:2])
+    assert [ch.negatives for ch in program] == [0.0, 0.0]
+
+
+def test_one_general_clause_replaces_two_specific_ones_that_say_the_same_on_the_data():
+    m = np.array([[1, 0, 1], [0, 1, 1], [0, 0, 0]], dtype=bool)
+    y = np.array([1, 1, 0], dtype=np.int8)
+    cs = clauses("g(Y) :- cur_act(X,Y), a(Y), b(X).\ng(Y) :- cur_act(X,Y), a(Y), c(X).\ng(Y) :- cur_act(X,Y), a(Y).\n")
+    slot_weights = np.array([[0.9, 0.05, 0.04, 0.01], [0.05, 0.9, 0.04, 0.01]])  # slots chose the two specific ones
+    program = extract(m, y, np.ones(3), cs, slot_weights)
+    assert [str(ch.clause) for ch in program] == ["g(Y) :- cur_act(X,Y), a(Y)."]
+
+
+def test_equal_columns_are_shown_as_their_simplest_clause():
+    cs = clauses("g(Y) :- cur_act(X,Y), l(X,Y,C), l(Y,X,C), X != Y.\ng(Y) :- cur_act(X,Y), l(Y,X,C).\ng(Y) :- cur_act(X,Y), l(X,Y,C).\n")
+    m = np.array([[1, 1, 1], [0, 0, 0]], dtype=bool)
+    (j,) = distinct_columns(m, cs)
+    assert str(cs[j]) == "g(Y) :- cur_act(X,Y), l(X,Y,C)."
+    assert simplicity(cs[2]) < simplicity(cs[0])
