@@ -20,11 +20,15 @@ known so far. A model episode stops, bootstrapping from Q, when it reaches a sub
 in a real episode (a room never entered): the model knows nothing of what lies beyond, and letting
 it play on there would teach the high level that the frontier is a dead end.
 
-Exploration uses the rules: in a real episode an ε-draw is among the subgoals on offer that the
-current rules predict achievable (all of them while there are no rules, or none is predicted),
-except for a share ``try_unpredicted`` of draws among all the subgoals on offer, so that what the
-rules do not know yet (a first lock opened) still gets tried. The greedy choice is over every
-subgoal on offer, as for ``hdqn``.
+Real episodes are directed by planning in the learned rules (:mod:`.explore`): with probability
+1 − ε the agent attempts the first subgoal of the shortest plan, in the current rules, to the goal;
+when the rules know no way there, the first subgoal of the shortest plan to a frontier (a room
+named by a known corridor or lock, never entered, attempted from a state from which it was tried
+fewer than ``frontier_tries`` times). A subgoal the rules predicted achievable that failed ``replan_after``
+times in this episode is left out of the plans for the rest of it (the rules are re-learned after it). Otherwise (probability ε, or no plan), the ε-greedy choice
+of the Q table among the subgoals on offer that the current rules predict achievable (all of them
+while there are no rules, or none is predicted), except for a share ``try_unpredicted`` of the
+ε-draws, which are among all the subgoals on offer.
 """
 
 from __future__ import annotations
@@ -33,7 +37,10 @@ from dataclasses import dataclass
 from typing import Optional
 
 from hilp.logic.rulefile import RuleFile
-from hilp.logic.transitions import current_subgoal
+from hilp.logic.transitions import Transition, current_subgoal
+
+from . import explore
+from .explore import canonical as canonical_state
 
 from .hierarchy import AgentConfig, EpisodeResult, Hierarchy
 from .rule_model import ModelConfig, RuleModel
@@ -43,6 +50,10 @@ from .rule_model import ModelConfig, RuleModel
 class ILPConfig:
     model_episodes: int = 4  # episodes in the learned model after each real episode (Algorithm 1 alternates 1:1)
     try_unpredicted: float = 0.2  # share of real exploratory draws among subgoals the rules call unachievable
+    plan: bool = True  # direct real episodes by plans in the learned rules (to the goal, else to a frontier room)
+    frontier_tries: int = 20  # real attempts of a frontier subgoal from one symbolic state before it is given up (least tried first)
+    replan_after: int = 2  # failures in one episode of a subgoal the rules call achievable before plans avoid it
+    frontier_visits: int = 3  # a room stays on the frontier until entered this many times in real episodes
     model: ModelConfig = ModelConfig()
 
 
@@ -56,6 +67,10 @@ class ILPAgent(Hierarchy):
         self.ilp = ilp
         self.model = RuleModel(domain.signature, rules, ilp.model, seed)
         self.model_episodes_played = 0
+        self.tries: dict = {}  # (state key, subgoal) -> real attempts, for the frontier
+        self.entered: dict = {}  # subgoal -> real transitions that achieved it
+        self.failed: dict = {}  # (state key, subgoal) predicted achievable -> failures in this episode
+        self.directed = {"goal": 0, "frontier": 0, "q": 0}  # how real choices were made
 
     def episode(self, episodes: int) -> list:
         real = self.real_episode(episodes)
@@ -67,12 +82,39 @@ class ILPAgent(Hierarchy):
                 out.append(self.model_episode(episodes))
         return out
 
+    def plan_step(self, state: frozenset):
+        """(subgoal, why): the next subgoal of a plan in the learned rules, or (None, "none")."""
+        d = self.domain
+        start = state | self.known
+        nodes = explore.search(start, self.model.predict_many, lambda s: d.offered(s), self.q.key, frozenset(d.ignore), frozenset(k for k, n in self.failed.items() if n >= self.ilp.replan_after))
+        return explore.direct(start, d.goal, nodes, self.known, self.entered, self.tries, d.signature, self.ilp.frontier_tries, self.ilp.frontier_visits)
+
+    def real_episode(self, episodes: int) -> EpisodeResult:
+        self.failed = {}
+        return super().real_episode(episodes)
+
+    def observe(self, t: Transition, reward: float, done: bool) -> None:
+        k = (self.q.key(t.state), str(t.subgoal))
+        if not t.success and self.model.n_rules and self.model.predict(canonical_state(t.state | self.known, self.domain.ignore), t.subgoal).success:
+            self.failed[k] = self.failed.get(k, 0) + 1  # the rules said it would work
+        self.tries[k] = self.tries.get(k, 0) + 1
+        if t.success:
+            g = str(t.subgoal)
+            self.entered[g] = self.entered.get(g, 0) + 1
+
     def choose(self, state: frozenset, offered: list, epsilon: float):
-        if self.model.n_rules and self.rng.random() < epsilon:
-            if self.rng.random() >= self.ilp.try_unpredicted:
-                feasible = [g for g, p in zip(offered, self.model.predict_many(state, offered)) if p.success]
-                if feasible:
-                    offered = feasible
+        explore_now = self.rng.random() < epsilon
+        if self.model.n_rules and self.ilp.plan and not explore_now:
+            step, why = self.plan_step(state)
+            if step is not None:
+                self.directed[why] += 1
+                return step
+        self.directed["q"] += 1
+        if self.model.n_rules and (not explore_now or self.rng.random() >= self.ilp.try_unpredicted):
+            feasible = [g for g, p in zip(offered, self.model.predict_many(state, offered)) if p.success]
+            if feasible:
+                offered = feasible
+        if explore_now:
             return offered[int(self.rng.integers(len(offered)))]
         return self.q.greedy(state, offered, self.rng)
 
@@ -117,9 +159,15 @@ class ILPAgent(Hierarchy):
         out = super().to_json()
         out["model"] = self.model.to_json()
         out["model_episodes_played"] = self.model_episodes_played
+        out["tries"] = [[k, g, n] for (k, g), n in self.tries.items()]
+        out["directed"] = self.directed
+        out["entered"] = self.entered
         return out
 
     def load(self, tensors: dict, state: dict) -> None:
         super().load(tensors, state)
         self.model.load_json(state["model"])
         self.model_episodes_played = state["model_episodes_played"]
+        self.tries = {(k, g): n for k, g, n in state["tries"]}
+        self.directed = dict(state["directed"])
+        self.entered = dict(state["entered"])

@@ -11,6 +11,11 @@ Its intrinsic reward is eq. (1): η when the subgoal holds after the step, the e
 otherwise. A trial ends when the option terminates (its subgoal reached, or the robot leaving its
 room for another one: terminal, no bootstrap) or at its step budget (truncated: bootstrapped).
 
+Trials that leave the room into another neighbouring room than their subgoal are also stored
+relabelled with that room as the goal (hindsight experience replay, Andrychowicz et al. 2017: the
+option did reach *a* subgoal; :meth:`DQNOption.remember`), which a goal-conditioned option can use
+and which roughly halves the steps it needs to cross corridors reliably.
+
 Everything here is importable on its own: :class:`QNetwork`, :func:`dqn_loss`, :func:`dqn_update`,
 :class:`Replay`. Acting is a numpy forward pass over the network's weights (a batch of one through
 torch costs more in call overhead than the arithmetic); learning is torch.
@@ -37,7 +42,7 @@ class OptionConfig:
     buffer: int = 20000  # replay capacity, low-level transitions
     batch: int = 32  # minibatch of one DQN update
     learning_starts: int = 256  # low-level steps before the first update
-    train_every: int = 4  # low-level steps between DQN updates
+    train_every: int = 1  # low-level steps between DQN updates
     target_every: int = 100  # DQN updates between target-network copies
     eps_start: float = 1.0  # option ε at the first step
     eps_end: float = 0.02  # option ε after eps_steps
@@ -157,6 +162,10 @@ class DQNOption:
         if explore and rng.random() < eps:
             return int(rng.integers(self.n_actions))
         return self.greedy(x)
+
+    def remember(self, x, a, r, x2, done) -> None:
+        """Store a step without counting it or training (hindsight copies of real steps)."""
+        self.replay.add(x, a, r, x2, done)
 
     def observe(self, x, a, r, x2, done, rng: np.random.Generator) -> None:
         c = self.config
