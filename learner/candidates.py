@@ -56,15 +56,16 @@ def search(
     focus: Optional[np.ndarray] = None,
     seen: Optional[set] = None,
     refine: Optional[Callable[[Clause], list]] = None,
-    all_children: bool = False,
+    all_children: int = 0,
 ) -> list[Candidate]:
     """Candidates reachable from ``roots``, refined where they derive negatives.
 
     ``focus``: ids of the positives that matter (the unexplained ones); by default all positives.
     ``seen``: texts of clauses already generated (updated), so that repeated searches add only new ones.
     ``refine``: the one-step refinement (default ``refiner.refine``; the learner passes a memoised one).
-    ``all_children``: keep every refinement of the roots that derives a wanted positive (the roots
-    are clauses that derive negatives; each refinement that excludes some is worth weighing).
+    ``all_children``: down to this level (roots are level 1), keep every clause met that derives a
+    wanted positive, not only the beam (a clause that derives negatives: each refinement that
+    excludes some is worth weighing).
     Refinements derive a subset of what their parent derives, so each level is grounded only on
     the worlds where a clause refined at the level before derives something.
     """
@@ -118,7 +119,7 @@ def search(
         picked = _diverse(parents, settings.beam, open_)
         chosen = [cand.clause for cand in picked]
         found.extend(picked)
-        if all_children and level == 2:
+        if 1 < level <= all_children:
             found.extend(cand for _, _, cand in inconsistent)
         frontier = _children(refine, chosen + unsafe, seen)
         if not unsafe:

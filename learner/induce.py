@@ -146,7 +146,7 @@ class TaskLearner:
         pick.update(list(must)[:size])
         return sorted(pick)
 
-    def grow(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None, all_children: bool = False) -> int:
+    def grow(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None, all_children: int = 0) -> int:
         """Search from ``roots`` (focused on ``focus`` positives); returns how many clauses are new."""
         self.examples.sync()
         must = np.asarray(self.examples.world)[focus].tolist() if focus is not None and len(focus) else ()
@@ -238,7 +238,7 @@ class TaskLearner:
     def learn(self, progress: Optional[Callable[[str], None]] = None) -> list[Chosen]:
         """First search and fit, then bounded rounds of refinement on what stays unexplained."""
         if len(self.task) > self.searched:  # new worlds since the last search from the roots
-            self.grow(self.roots)
+            self.grow(self.roots, all_children=3)
             self.searched = len(self.task)
         program = self.fit()
         for r in range(self.settings.rounds):
@@ -247,7 +247,7 @@ class TaskLearner:
             if len(missed):
                 new += self.grow(self.roots, focus=missed)
             if wrong:
-                new += self.grow(wrong, all_children=True)
+                new += self.grow(wrong, all_children=2)
             if not new:
                 break
             self.rounds += 1
