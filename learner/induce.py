@@ -238,7 +238,7 @@ class TaskLearner:
     def learn(self, progress: Optional[Callable[[str], None]] = None) -> list[Chosen]:
         """First search and fit, then bounded rounds of refinement on what stays unexplained."""
         if len(self.task) > self.searched:  # new worlds since the last search from the roots
-            self.grow(self.roots, all_children=3)
+            self.grow(self.roots)
             self.searched = len(self.task)
         program = self.fit()
         for r in range(self.settings.rounds):
