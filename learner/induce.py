@@ -198,7 +198,7 @@ class TaskLearner:
     def reduce(self, ch: Chosen) -> Chosen:
         """The clause with every body item dropped that changes nothing it derives on the data.
 
-        Search may reach a right clause only through a longer one (``lock(X,Y,C), lock(Y,X,C)``
+        Search may reach a right clause only through a longer one (``p(X,Y,C), p(Y,X,C)``
         where the data always holds both); dropping what is redundant gives the clause a person
         would write. The root literals (``cur_act``, the subgoal, the deleted atom) stay.
         """
