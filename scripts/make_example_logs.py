@@ -18,11 +18,13 @@ from hilp.logic.transitions import Transition, write_log
 ROOT = Path(__file__).resolve().parent.parent / "rules"
 
 # Room: 2x3 rooms.  1 - 2 =R= 3        corridors: 1-2, 1-4, 5-6, 3-6; locks: 2-3 red, 4-5 green
-#                   |         |        keys: red in 4, green in 2, blue in 6
-#                   4 =G= 5 - 6
+#                   |         |        keys: green in 2, red in 5, blue in 6; the target is 3
+#                   4 =G= 5 - 6        (locks get tried with the wrong key or none, and keys are
+#                                      swapped both beside and away from a lock of their colour)
 CORRIDORS = {(1, 2), (1, 4), (5, 6), (3, 6)}
 LOCKS = {(2, 3): "red", (4, 5): "green"}
-KEYS = {4: "red", 2: "green", 6: "blue"}
+KEYS = {2: "green", 5: "red", 6: "blue"}
+TARGET = 3
 
 
 def room_observed(visited: set) -> set:
@@ -46,11 +48,11 @@ def room_state(room: int, visited: set, key) -> frozenset:
     return frozenset(s)
 
 
-def room_log(seed: int = 0, episodes: int = 6, steps: int = 14) -> list:
+def room_log(seed: int = 0, episodes: int = 10, steps: int = 20) -> list:
     rng = random.Random(seed)
     out = []
     for ep in range(episodes):
-        room, visited, key = 1, {1}, None
+        room, visited, key = 1, {1}, KEYS.get(1)  # a key in the start room is held from the start
         for _ in range(steps):
             near = [b for (a, b) in CORRIDORS | set(LOCKS) if a == room] + [a for (a, b) in CORRIDORS | set(LOCKS) if b == room]
             target = rng.choice(sorted(near)) if rng.random() < 0.7 else rng.randint(1, 6)
@@ -63,37 +65,40 @@ def room_log(seed: int = 0, episodes: int = 6, steps: int = 14) -> list:
                 key = KEYS.get(room, key)
             after = room_state(room, visited, key)
             out.append(Transition(before, atom("reach_room", target), after, ok, episode=ep, env="room:example"))
-            if room == 6:
+            if room == TARGET:
                 break
     return out
 
 
-# Robot navigation: circles 1 red, 2 yellow, 3 grey, 4 black; start is an object of its own.
-COLOURS = {1: "red", 2: "yellow", 3: "grey", 4: "black"}
-REACH = {("start", 1), ("start", 2), ("start", 3), (1, 2), (2, 1), (1, 3), (3, 1), (2, 4), (4, 2), (3, 4), (4, 3), (2, 3), (3, 2)}
+# Robot navigation: each episode draws five circles' colours (all four present) and which pairs are
+# within reach; start is an object of its own. Yellow counts only after red, black after grey.
+PALETTE = ("red", "yellow", "grey", "black")
 NEEDS = {"yellow": "red", "black": "grey"}
 
 
-def nav_state(at, visited: set) -> frozenset:
-    s = {atom("achieve_obj", at)} | {atom(f"is_{c}", o) for o, c in COLOURS.items()}
-    s |= {atom("connect", a, b) for a, b in REACH}
+def nav_state(at, visited: set, colours: dict, reach: set) -> frozenset:
+    s = {atom("achieve_obj", at)} | {atom(f"is_{c}", o) for o, c in colours.items()}
+    s |= {atom("connect", a, b) for a, b in reach}
     s |= {atom(f"visited_{c}") for c in visited}
     return frozenset(s)
 
 
-def nav_log(seed: int = 0, episodes: int = 8, steps: int = 8) -> list:
+def nav_log(seed: int = 0, episodes: int = 14, steps: int = 10) -> list:
     rng = random.Random(seed)
     out = []
     for ep in range(episodes):
+        colours = dict(zip(range(1, 6), rng.sample(PALETTE, 4) + [rng.choice(PALETTE)]))
+        places = ["start", *colours]
+        reach = {(a, b) for a in places for b in colours if a != b and rng.random() < 0.7}
         at, visited = "start", set()
         for _ in range(steps):
-            target = rng.randint(1, 4)
-            colour = COLOURS[target]
-            ok = (at, target) in REACH and (colour not in NEEDS or NEEDS[colour] in visited)
-            before = nav_state(at, visited)
+            target = rng.randint(1, 5)
+            colour = colours[target]
+            ok = (at, target) in reach and (colour not in NEEDS or NEEDS[colour] in visited)
+            before = nav_state(at, visited, colours, reach)
             if ok:
                 at, visited = target, visited | {colour}
-            out.append(Transition(before, atom("achieve_obj", target), nav_state(at, visited), ok, episode=ep, env="robot_nav:example"))
+            out.append(Transition(before, atom("achieve_obj", target), nav_state(at, visited, colours, reach), ok, episode=ep, env="robot_nav:example"))
             if len(visited) == 4:
                 break
     return out
