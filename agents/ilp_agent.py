@@ -48,7 +48,7 @@ from .rule_model import ModelConfig, RuleModel
 
 @dataclass(frozen=True)
 class ILPConfig:
-    model_episodes: int = 4  # episodes in the learned model after each real episode (Algorithm 1 alternates 1:1)
+    model_episodes: int = 1  # episodes in the learned model after each real episode (Algorithm 1 alternates 1:1)
     try_unpredicted: float = 0.2  # share of real exploratory draws among subgoals the rules call unachievable
     plan: bool = True  # direct real episodes by plans in the learned rules (to the goal, else to a frontier room)
     frontier_tries: int = 20  # real attempts of a frontier subgoal from one symbolic state before it is given up (least tried first)

@@ -89,6 +89,7 @@ class RoomDomain:
         self.map_name = self.u.map.name
         self.signature = Signature.from_file(shipped("room", "signature.lp"))
         self.budget = int(budget)
+        self._offered: dict = {}
         self.hindsight = bool(hindsight)  # relabel trials that end in another neighbouring room
         lay = self.u.layout
         cols = (lay.width - 1) // 4
@@ -109,8 +110,14 @@ class RoomDomain:
         return self.u.goal
 
     def offered(self, state: frozenset, known: frozenset = frozenset()) -> list:
-        """Subgoals over the rooms named in the state (and in ``known`` extra facts)."""
-        return offered_subgoals(state, self.signature, known)
+        """Subgoals over the rooms named in the state (and in ``known`` extra facts); cached."""
+        key = (state, known)
+        out = self._offered.get(key)
+        if out is None:
+            if len(self._offered) > 100000:
+                self._offered.clear()
+            out = self._offered[key] = offered_subgoals(state, self.signature, known)
+        return list(out)
 
     # -- the low level ---------------------------------------------------------------------------
     def direction(self, here: int, goal: int) -> int:

@@ -38,7 +38,7 @@ log = logging.getLogger(__name__)
 @dataclass(frozen=True)
 class ModelConfig:
     min_gap: int = 1  # real episodes between re-learnings when a success is unexplained
-    refit_gap: int = 10  # real episodes between re-learnings when only failures are unexplained
+    refit_gap: int = 25  # real episodes between re-learnings when only failures are unexplained
     max_buffer: int = 5000  # distinct transitions kept in the model's buffer B (oldest dropped first)
 
 

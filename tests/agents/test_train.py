@@ -21,7 +21,7 @@ def rows(path):
         return [{k: v for k, v in r.items() if k != "seconds"} for r in csv.DictReader(h)]
 
 
-@pytest.mark.parametrize("agent", ["hdqn", "ilp"])
+@pytest.mark.parametrize("agent", ["hdqn", "ilp", "sdrl"])
 def test_train_writes_metrics_rules_curve_and_checkpoint(agent, locked_map, tmp_path):
     out = tmp_path / agent
     assert main(["train", "--map", locked_map, "--agent", agent, "--episodes", "3", "--out", str(out), *FAST]) == 0
