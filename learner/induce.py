@@ -21,7 +21,7 @@ from typing import Callable, Optional, Sequence
 
 import numpy as np
 
-from hilp.logic.check import next_state_ok, precondition_ok, predict
+from hilp.logic.check import Report, score
 from hilp.logic.refinement import PRECONDITION, Refiner, head_target
 from hilp.logic.rulefile import RuleFile
 from hilp.logic.signature import Signature
@@ -67,26 +67,10 @@ class TaskResult:
 
 
 @dataclass
-class CheckResult:
-    transitions: int
-    precondition_correct: int
-    successes: int
-    next_state_correct: int
-
-    @property
-    def precondition_accuracy(self) -> float:
-        return self.precondition_correct / self.transitions if self.transitions else 0.0
-
-    @property
-    def next_state_accuracy(self) -> float:
-        return self.next_state_correct / self.successes if self.successes else 1.0
-
-
-@dataclass
 class Result:
     rules: RuleFile
     tasks: list
-    check: CheckResult
+    check: Report  # the learned rules scored on the log (hilp.logic.check)
     transitions: int
     seconds: float
 
@@ -303,29 +287,11 @@ def rule_file(results: Sequence[TaskResult]) -> RuleFile:
     return RuleFile(tuple(pre), tuple(eff))
 
 
-def check(rules: RuleFile, signature: Signature, transitions: Sequence[Transition]) -> CheckResult:
-    """The rule file replayed by the contract on the distinct transitions, counts weighted."""
-    counts: dict = {}
-    for t in transitions:
-        key = (t.state, t.subgoal, t.next_state, t.success)
-        counts[key] = counts.get(key, 0) + 1
-    distinct = [Transition(s, g, n, ok) for (s, g, n, ok) in counts]
-    weights = list(counts.values())
-    sim = Simulator(rules, signature)
-    out = CheckResult(len(transitions), 0, 0, 0)
-    for t, p, w in zip(distinct, predict(sim, distinct), weights):
-        out.precondition_correct += w * precondition_ok(t, p)
-        if t.success:
-            out.successes += w
-            out.next_state_correct += w * next_state_ok(t, p, signature)
-    return out
-
-
 def induce(transitions: Sequence[Transition], signature: Signature, settings: Settings = Settings(), progress=None) -> Result:
     """Learn a rule file from ``transitions``; the same input and settings give the same result."""
     start = time.perf_counter()
     tasks = build_tasks(transitions, signature)
     results = learn_tasks(tasks, signature, settings, progress)
     rules = rule_file(results)
-    report = check(rules, signature, transitions)
+    report = score(Simulator(rules, signature), transitions)
     return Result(rules, results, report, len(transitions), time.perf_counter() - start)

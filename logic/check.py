@@ -70,17 +70,29 @@ def predict(sim: Simulator, transitions: Sequence[Transition]) -> list[Predictio
 
 
 def score(sim: Simulator, transitions: Iterable[Transition]) -> Report:
-    transitions = list(transitions)
-    report = Report(transitions=len(transitions))
-    for t, p in zip(transitions, predict(sim, transitions)):
+    """The contract's accuracies of ``sim``'s rules on ``transitions``.
+
+    Repeated transitions (logs repeat themselves) are simulated once and counted as often as they
+    occur; a mistake is listed once, at its first occurrence.
+    """
+    counts: dict = {}
+    first: dict = {}
+    for t in transitions:
+        key = (t.state, t.subgoal, t.next_state, t.success)
+        counts[key] = counts.get(key, 0) + 1
+        first.setdefault(key, t)
+    distinct = list(first.values())
+    report = Report(transitions=sum(counts.values()))
+    for t, p in zip(distinct, predict(sim, distinct)):
+        w = counts[(t.state, t.subgoal, t.next_state, t.success)]
         pre = precondition_ok(t, p)
-        report.precondition_correct += pre
+        report.precondition_correct += w * pre
         if not pre:
             report.mistakes.append(Mistake(t, p, "precondition"))
         if t.success:
-            report.successes += 1
+            report.successes += w
             if next_state_ok(t, p, sim.signature):
-                report.next_state_correct += 1
+                report.next_state_correct += w
             elif pre:
                 report.mistakes.append(Mistake(t, p, "next state"))
     return report
