@@ -13,12 +13,6 @@ SIG = str(shipped("room", "signature.lp"))
 LOG = str(shipped("room", "example.jsonl"))
 
 
-def run(capsys, *argv):
-    rc = main(list(argv))
-    out, err = capsys.readouterr()
-    return rc, out, err
-
-
 def test_help_lists_commands_with_text(capsys):
     with pytest.raises(SystemExit) as e:
         main(["--help"])
@@ -28,38 +22,38 @@ def test_help_lists_commands_with_text(capsys):
         assert name in out and words in out
 
 
-def test_check_scores_reference_rules(capsys):
-    rc, out, _ = run(capsys, "check", REF, LOG)
+def test_check_scores_reference_rules(cli):
+    rc, out, _ = cli("check", REF, LOG)
     assert rc == 0
     assert "precondition accuracy: 1.0000" in out and "next-state accuracy:   1.0000" in out
 
 
-def test_check_lists_what_wrong_rules_predict(capsys, tmp_path):
+def test_check_lists_what_wrong_rules_predict(cli, tmp_path):
     rules = tmp_path / "rules.lp"
     rules.write_text("#program precondition.\nreach_room(Y) :- cur_act(X,Y), connect(X,Y).\n#program effect.\nvisited(X) :- reach_room(X).\n")
-    rc, out, _ = run(capsys, "check", str(rules), LOG, "--signature", SIG, "--show", "2")
+    rc, out, _ = cli("check", str(rules), LOG, "--signature", SIG, "--show", "2")
     assert rc == 0
     assert "wrong transitions:" in out and "(first 2)" in out
     assert "next state missing has_key_color(" in out or "predicted failure, logged success" in out
 
 
-def test_simulate_prints_prediction(capsys):
-    rc, out, _ = run(capsys, "simulate", REF, "--state", "reach_room(1). connect(1,2). has_key_color(red).", "--subgoal", "reach_room(2)", "--observed", "room_has_key_color(2,green).")
+def test_simulate_prints_prediction(cli):
+    rc, out, _ = cli("simulate", REF, "--state", "reach_room(1). connect(1,2). has_key_color(red).", "--subgoal", "reach_room(2)", "--observed", "room_has_key_color(2,green).")
     assert rc == 0
     assert out.splitlines()[0] == "success: yes"
     assert "added: has_key_color(green). visited(2)." in out
     assert "deleted: has_key_color(red)." in out
 
 
-def test_simulate_reads_facts_from_file(capsys, tmp_path):
+def test_simulate_reads_facts_from_file(cli, tmp_path):
     facts = tmp_path / "s.lp"
     facts.write_text("reach_room(1).\nlock(1,2,red).\n")
-    rc, out, _ = run(capsys, "simulate", REF, "--state", f"@{facts}", "--subgoal", "reach_room(2)")
+    rc, out, _ = cli("simulate", REF, "--state", f"@{facts}", "--subgoal", "reach_room(2)")
     assert rc == 0 and out.startswith("success: no")
 
 
-def bad(capsys, *argv):
-    rc, out, err = run(capsys, *argv)
+def bad(cli, *argv):
+    rc, out, err = cli(*argv)
     assert rc == 2, (out, err)
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
     return err
@@ -71,9 +65,9 @@ def write(tmp_path, name, text):
     return str(p)
 
 
-def test_malformed_rule_file_names_line_and_column(capsys, tmp_path):
+def test_malformed_rule_file_names_line_and_column(cli, tmp_path):
     rules = write(tmp_path, "r.lp", "#program precondition.\nreach_room(Y) :- cur_act(X,Y) connect(X,Y).\n")
-    err = bad(capsys, "check", rules, LOG, "--signature", SIG)
+    err = bad(cli, "check", rules, LOG, "--signature", SIG)
     assert f"{rules}:2:" in err and "syntax error" in err
 
 
@@ -89,39 +83,39 @@ def test_malformed_rule_file_names_line_and_column(capsys, tmp_path):
         ("#program precondition.\nreach_room(Z) :- cur_act(X,Y).\n", "unsafe rule"),
     ],
 )
-def test_rule_file_mistakes_are_named(capsys, tmp_path, text, fragment):
+def test_rule_file_mistakes_are_named(cli, tmp_path, text, fragment):
     rules = write(tmp_path, "r.lp", text)
-    err = bad(capsys, "check", rules, LOG, "--signature", SIG)
+    err = bad(cli, "check", rules, LOG, "--signature", SIG)
     assert fragment in err and f"{rules}:" in err
 
 
-def test_script_and_include_are_refused_without_allow_scripts(capsys, tmp_path):
+def test_script_and_include_are_refused_without_allow_scripts(cli, tmp_path):
     marker = tmp_path / "ran"
     rules = write(tmp_path, "s.lp", f'#script (python)\nimport pathlib\npathlib.Path("{marker}").write_text("x")\n#end.\n#program precondition.\nreach_room(Y) :- cur_act(X,Y), connect(X,Y).\n#program effect.\n')
-    err = bad(capsys, "simulate", rules, "--signature", SIG, "--state", "reach_room(1). connect(1,2).", "--subgoal", "reach_room(2)")
+    err = bad(cli, "simulate", rules, "--signature", SIG, "--state", "reach_room(1). connect(1,2).", "--subgoal", "reach_room(2)")
     assert "#script is refused" in err and not marker.exists()
-    rc, out, _ = run(capsys, "simulate", rules, "--signature", SIG, "--state", "reach_room(1). connect(1,2).", "--subgoal", "reach_room(2)", "--allow-scripts")
+    rc, out, _ = cli("simulate", rules, "--signature", SIG, "--state", "reach_room(1). connect(1,2).", "--subgoal", "reach_room(2)", "--allow-scripts")
     assert rc == 0 and marker.exists() and out.startswith("success: yes")
     inc = write(tmp_path, "i.lp", f'#include "{rules}".\n')
-    assert "#include is refused" in bad(capsys, "check", inc, LOG, "--signature", SIG)
+    assert "#include is refused" in bad(cli, "check", inc, LOG, "--signature", SIG)
 
 
-def test_missing_signature_is_an_error(capsys, tmp_path):
+def test_missing_signature_is_an_error(cli, tmp_path):
     rules = write(tmp_path, "r.lp", shipped("room", "reference.lp").read_text())
-    err = bad(capsys, "check", rules, LOG)
+    err = bad(cli, "check", rules, LOG)
     assert "--signature" in err and "signature.lp" in err
 
 
-def test_signature_beside_rule_file_is_the_default(capsys, tmp_path):
+def test_signature_beside_rule_file_is_the_default(cli, tmp_path):
     rules = write(tmp_path, "r.lp", shipped("room", "reference.lp").read_text())
     shutil.copy(SIG, tmp_path / "signature.lp")
-    rc, _, _ = run(capsys, "check", rules, LOG)
+    rc, _, _ = cli("check", rules, LOG)
     assert rc == 0
 
 
-def test_malformed_signature_names_its_line(capsys, tmp_path):
+def test_malformed_signature_names_its_line(cli, tmp_path):
     sig = write(tmp_path, "sig.lp", "subgoal(reach_room, 1).\nproperty(connect 2).\n")
-    err = bad(capsys, "check", REF, LOG, "--signature", sig)
+    err = bad(cli, "check", REF, LOG, "--signature", sig)
     assert f"{sig}:2:" in err
 
 
@@ -144,26 +138,26 @@ GOOD = json.dumps({"state": ["reach_room(1)", "connect(1,2)"], "subgoal": "reach
         (json.dumps({"state": ["reach_room(1)"], "subgoal": "reach_room(2)", "next_state": ["reach_room(1)"], "success": "yes"}) + "\n", "'success' must be a bool"),
     ],
 )
-def test_bad_log_lines_are_named(capsys, tmp_path, line, fragment):
+def test_bad_log_lines_are_named(cli, tmp_path, line, fragment):
     log = log_with(tmp_path, [GOOD, "\n", line])
-    err = bad(capsys, "check", REF, log)
+    err = bad(cli, "check", REF, log)
     assert f"{log}:3" in err and fragment in err, err
 
 
-def test_empty_log_is_an_error(capsys, tmp_path):
-    err = bad(capsys, "check", REF, log_with(tmp_path, ["\n"]))
+def test_empty_log_is_an_error(cli, tmp_path):
+    err = bad(cli, "check", REF, log_with(tmp_path, ["\n"]))
     assert "holds no transitions" in err
 
 
-def test_missing_files_are_errors_not_tracebacks(capsys, tmp_path):
-    assert "cannot read log" in bad(capsys, "check", REF, str(tmp_path / "none.jsonl"))
-    assert "cannot read rule file" in bad(capsys, "check", str(tmp_path / "none.lp"), LOG, "--signature", SIG)
+def test_missing_files_are_errors_not_tracebacks(cli, tmp_path):
+    assert "cannot read log" in bad(cli, "check", REF, str(tmp_path / "none.jsonl"))
+    assert "cannot read rule file" in bad(cli, "check", str(tmp_path / "none.lp"), LOG, "--signature", SIG)
 
 
-def test_simulate_rejects_state_without_subgoal_atom(capsys):
-    err = bad(capsys, "simulate", REF, "--state", "connect(1,2).", "--subgoal", "reach_room(2)")
+def test_simulate_rejects_state_without_subgoal_atom(cli):
+    err = bad(cli, "simulate", REF, "--state", "connect(1,2).", "--subgoal", "reach_room(2)")
     assert "--state" in err and "no subgoal atoms" in err
 
 
-def test_simulate_rejects_non_ground_facts(capsys):
-    assert "expected ground facts" in bad(capsys, "simulate", REF, "--state", "reach_room(X) :- connect(X,Y).", "--subgoal", "reach_room(2)")
+def test_simulate_rejects_non_ground_facts(cli):
+    assert "expected ground facts" in bad(cli, "simulate", REF, "--state", "reach_room(X) :- connect(X,Y).", "--subgoal", "reach_room(2)")

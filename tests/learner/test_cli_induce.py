@@ -9,48 +9,42 @@ SIG = str(shipped("room", "signature.lp"))
 LOG = str(shipped("room", "example.jsonl"))
 
 
-def run(capsys, *argv):
-    rc = main(list(argv))
-    out, err = capsys.readouterr()
-    return rc, out, err
-
-
-def test_induce_writes_a_rule_file_that_check_scores_perfect_on_the_log(tmp_path, capsys):
+def test_induce_writes_a_rule_file_that_check_scores_perfect_on_the_log(tmp_path, cli):
     out = tmp_path / "learned.lp"
-    rc, text, _ = run(capsys, "induce", LOG, "--signature", SIG, "-o", str(out), "--quiet")
+    rc, text, _ = cli("induce", LOG, "--signature", SIG, "-o", str(out), "--quiet")
     assert rc == 0 and out.is_file()
     assert "precondition accuracy on the log: 1.0000" in text and "del(visited/1): no positive example" in text
     body = out.read_text()
     assert body.startswith("% Transition rules learned by `hilp induce`")
     assert "reach_room(Y) :- cur_act(X,Y), connect(X,Y)." in body
-    rc, text, _ = run(capsys, "check", str(out), LOG, "--signature", SIG)
+    rc, text, _ = cli("check", str(out), LOG, "--signature", SIG)
     assert rc == 0 and "next-state accuracy:   1.0000" in text
 
 
-def test_bad_log_line_is_named_and_no_output_is_written(tmp_path, capsys):
+def test_bad_log_line_is_named_and_no_output_is_written(tmp_path, cli):
     bad = tmp_path / "bad.jsonl"
     lines = open(LOG).read().splitlines()[:3]
     obj = json.loads(lines[1])
     obj["subgoal"] = "reach_rom(2)"
     bad.write_text("\n".join([lines[0], json.dumps(obj), lines[2]]) + "\n")
     out = tmp_path / "out.lp"
-    rc, _, err = run(capsys, "induce", str(bad), "--signature", SIG, "-o", str(out), "--quiet")
+    rc, _, err = cli("induce", str(bad), "--signature", SIG, "-o", str(out), "--quiet")
     assert rc == 2 and f"{bad}:2:" in err and "reach_rom" in err
     assert not out.exists()
 
 
-def test_bad_signature_is_named(tmp_path, capsys):
+def test_bad_signature_is_named(tmp_path, cli):
     sig = tmp_path / "sig.lp"
     sig.write_text("subgoal(reach_room, 1).\nproperty(connect, 2).\nfoo(1).\n")
-    rc, _, err = run(capsys, "induce", LOG, "--signature", str(sig), "-o", str(tmp_path / "o.lp"), "--quiet")
+    rc, _, err = cli("induce", LOG, "--signature", str(sig), "-o", str(tmp_path / "o.lp"), "--quiet")
     assert rc == 2 and f"{sig}:3" in err
 
 
-def test_subgoal_without_successes_is_reported_and_gets_no_rule(tmp_path, capsys):
+def test_subgoal_without_successes_is_reported_and_gets_no_rule(tmp_path, cli):
     log = tmp_path / "fail.jsonl"
     failures = [l for l in open(LOG).read().splitlines() if '"success": false' in l]
     log.write_text("\n".join(failures) + "\n")
     out = tmp_path / "o.lp"
-    rc, text, _ = run(capsys, "induce", str(log), "--signature", SIG, "-o", str(out), "--quiet")
+    rc, text, _ = cli("induce", str(log), "--signature", SIG, "-o", str(out), "--quiet")
     assert rc == 0 and "reach_room/1: no positive example: no rule" in text
     assert ":-" not in out.read_text()
