@@ -2,7 +2,6 @@
 
 import json
 
-from hilp.cli import main
 from hilp.logic.resources import shipped
 
 SIG = str(shipped("room", "signature.lp"))
