@@ -96,16 +96,24 @@ def related(known: frozenset, a: Atom, b: Atom) -> bool:
     return any(xa & set(p.args) and xb & set(p.args) for p in known)
 
 
-def direct(start: frozenset, goal: Atom, nodes: dict, known: frozenset, entered: dict, tries: dict, signature: Signature, max_tries: int = 6, visits: int = 1) -> tuple:
-    """(next subgoal, why) — toward the goal, toward the frontier, or (None, "none")."""
+def direct(start: frozenset, goal: Atom, nodes: dict, known: frozenset, entered: dict, tries: dict, signature: Signature, max_tries: int = 6, visits: int = 1, target: Optional[tuple] = None) -> tuple:
+    """(next subgoal, why, frontier target) — toward the goal, toward the frontier, or (None, "none", None).
+
+    ``target`` is the frontier pair (state key, subgoal) chosen earlier in the episode: it is kept
+    while the model still reaches its state, so the walk does not flip between equally good
+    frontiers as the search's start moves."""
     for k, node in nodes.items():
         if goal in node.state:
             steps = path_to(nodes, k)
             if steps:
-                return steps[0], "goal"
+                return steps[0], "goal", None
+    if target is not None and target[0] in nodes:
+        k, f = target
+        steps = path_to(nodes, k)
+        return (steps[0] if steps else f), "frontier", (None if not steps else target)
     frontier = frontier_objects(known, entered, signature, visits)
     if not frontier:
-        return None, "none"
+        return None, "none", None
     props = observed_properties(known, signature)
     best = None
     for k, node in nodes.items():  # breadth-first order: nearest first among the least tried
@@ -115,7 +123,7 @@ def direct(start: frozenset, goal: Atom, nodes: dict, known: frozenset, entered:
             if f != here and n < max_tries and related(props, here, f) and (best is None or n < best[0]):
                 best = (n, k, f)
     if best is None:
-        return None, "none"
+        return None, "none", None
     _, k, f = best
     steps = path_to(nodes, k)
-    return (steps[0] if steps else f), "frontier"
+    return (steps[0] if steps else f), "frontier", ((k, f) if steps else None)

@@ -70,6 +70,7 @@ class ILPAgent(Hierarchy):
         self.tries: dict = {}  # (state key, subgoal) -> real attempts, for the frontier
         self.entered: dict = {}  # subgoal -> real transitions that achieved it
         self.failed: dict = {}  # (state key, subgoal) predicted achievable -> failures in this episode
+        self.target = None  # the frontier pair (state key, subgoal) being walked to in this episode
         self.directed = {"goal": 0, "frontier": 0, "q": 0}  # how real choices were made
 
     def episode(self, episodes: int) -> list:
@@ -87,10 +88,11 @@ class ILPAgent(Hierarchy):
         d = self.domain
         start = state | self.known
         nodes = explore.search(start, self.model.predict_many, lambda s: d.offered(s), self.q.key, frozenset(d.ignore), frozenset(k for k, n in self.failed.items() if n >= self.ilp.replan_after))
-        return explore.direct(start, d.goal, nodes, self.known, self.entered, self.tries, d.signature, self.ilp.frontier_tries, self.ilp.frontier_visits)
+        step, why, self.target = explore.direct(start, d.goal, nodes, self.known, self.entered, self.tries, d.signature, self.ilp.frontier_tries, self.ilp.frontier_visits, self.target)
+        return step, why
 
     def real_episode(self, episodes: int) -> EpisodeResult:
-        self.failed = {}
+        self.failed, self.target = {}, None
         return super().real_episode(episodes)
 
     def observe(self, t: Transition, reward: float, done: bool) -> None:

@@ -43,7 +43,7 @@ class OptionConfig:
     batch: int = 32  # minibatch of one DQN update
     learning_starts: int = 256  # low-level steps before the first update
     train_every: int = 1  # low-level steps between DQN updates
-    target_every: int = 100  # DQN updates between target-network copies
+    target_every: int = 500  # DQN updates between target-network copies
     eps_start: float = 1.0  # option ε at the first step
     eps_end: float = 0.02  # option ε after eps_steps
     eps_steps: int = 4000  # low-level steps over which the option's ε decays linearly

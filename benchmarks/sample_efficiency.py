@@ -47,6 +47,10 @@ def steps_to_threshold(metrics_path) -> tuple:
     return None, len(rows), float(rows[-1]["success_rate_20"]) if rows else 0.0
 
 
+def found_by(agent: str, seeds, paths) -> list:
+    return [s for s in seeds if steps_to_threshold(paths[(agent, s)] / "metrics.csv")[0] is not None]
+
+
 def plot(runs: dict, png: Path) -> None:
     import matplotlib
 
@@ -72,7 +76,7 @@ def plot(runs: dict, png: Path) -> None:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--agents", nargs="+", default=["ilp", "hdqn"], help="agents to compare (default ilp hdqn)")
+    p.add_argument("--agents", nargs="+", default=["ilp", "hdqn", "sdrl"], help="agents to compare (default ilp hdqn sdrl)")
     p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2, 3, 4], help="seeds (default 0-4)")
     p.add_argument("--episodes", type=int, default=300, help="real episodes per run (default 300)")
     p.add_argument("--map", default="train", help="room map (default train)")
@@ -106,9 +110,23 @@ def main(argv=None) -> int:
             print(f"{agent:5s} reached by 0/{len(args.seeds)} seeds")
         for line in per_seed:
             print("      " + line)
-    if "hdqn" in means:
-        for agent, m in means.items():
-            print(f"ratio {agent}/hdqn: {m / means['hdqn']:.2f}")
+    # A run that never reaches 90 % counts with all the steps it took: a lower bound on its steps to 90 %.
+    bounds = {}
+    for agent in args.agents:
+        per = []
+        for s in args.seeds:
+            steps, _, _ = steps_to_threshold(paths[(agent, s)] / "metrics.csv")
+            per.append(steps if steps is not None else int(read_metrics(paths[(agent, s)] / "metrics.csv")[-1]["env_steps"]))
+        bounds[agent] = (statistics.mean(per), len(found_by(agent, args.seeds, paths)) < len(args.seeds))
+    for base in ("hdqn", "sdrl"):
+        if base not in bounds:
+            continue
+        for agent, (m, _) in bounds.items():
+            if agent == base:
+                continue
+            mb, censored = bounds[base]
+            rel = "≤" if censored and not bounds[agent][1] else "≈"
+            print(f"ratio {agent}/{base}: {rel} {m / mb:.2f}" + (f"  ({base} did not reach 90 % on every seed: its run's total steps count)" if censored else ""))
     plot(paths, out / "sample_efficiency.png")
     print(f"curves: {out / 'sample_efficiency.png'}")
     return 0

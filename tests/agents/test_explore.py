@@ -28,6 +28,7 @@ def test_without_a_plan_the_frontier_room_is_tried_until_tries_run_out(locked_ma
     assert agent.plan_step(state) == (atom("reach_room", 2), "frontier")
     agent.tries[(agent.q.key(state), "reach_room(2)")] = agent.ilp.frontier_tries
     assert agent.plan_step(state) == (None, "none")
+    assert agent.target is None
 
 
 def test_frontier_rooms_are_those_named_by_a_property_and_rarely_entered(locked_map):
