@@ -96,14 +96,14 @@ def related(known: frozenset, a: Atom, b: Atom) -> bool:
     return any(xa & set(p.args) and xb & set(p.args) for p in known)
 
 
-def direct(start: frozenset, goal: Atom, nodes: dict, known: frozenset, entered: dict, tries: dict, signature: Signature, max_tries: int = 6, visits: int = 1, target: Optional[tuple] = None) -> tuple:
+def direct(start: frozenset, goal, nodes: dict, known: frozenset, entered: dict, tries: dict, signature: Signature, max_tries: int = 6, visits: int = 1, target: Optional[tuple] = None) -> tuple:
     """(next subgoal, why, frontier target) — toward the goal, toward the frontier, or (None, "none", None).
 
     ``target`` is the frontier pair (state key, subgoal) chosen earlier in the episode: it is kept
     while the model still reaches its state, so the walk does not flip between equally good
     frontiers as the search's start moves."""
     for k, node in nodes.items():
-        if goal in node.state:
+        if (goal <= node.state if isinstance(goal, frozenset) else goal in node.state):
             steps = path_to(nodes, k)
             if steps:
                 return steps[0], "goal", None

@@ -24,7 +24,7 @@ from hilp.logic.contract import observed_properties
 from hilp.logic.transitions import Transition, current_subgoal
 
 from .high_level import HighLevelConfig, TabularQ, epsilon_at
-from .options import DQNOption, OptionConfig
+from .options import OptionConfig
 from .subtasks import RewardConfig, SubtaskTable
 
 
@@ -52,6 +52,11 @@ class EpisodeResult:
     transitions: list = field(default_factory=list)
 
 
+def goal_holds(goal, state: frozenset) -> bool:
+    """The episode's goal holds in ``state``: one atom (rooms) or a set of atoms that must all hold."""
+    return goal <= state if isinstance(goal, frozenset) else goal in state
+
+
 class Hierarchy:
     """Options + subtask table + tabular Q, with the real-episode loop."""
 
@@ -62,7 +67,7 @@ class Hierarchy:
         self.config = config
         self.seed = seed
         self.rng = np.random.default_rng(seed)
-        self.option = DQNOption(domain.n_inputs, domain.n_actions, config.option, seed)
+        self.option = domain.make_option(config.option, seed)
         self.q = TabularQ(domain.signature, config.high, domain.ignore)
         self.table = SubtaskTable(config.reward)
         self.known: frozenset = frozenset()  # every property observed on this map so far
@@ -84,6 +89,8 @@ class Hierarchy:
     def real_episode(self, episodes: int) -> EpisodeResult:
         d, c = self.domain, self.config
         eps = self.epsilon(episodes)
+        if self.real_episodes == 0 and hasattr(d, "prepare"):
+            self.env_steps += d.prepare(self.option, self.seed)  # pre-training steps count too
         state = d.reset(seed=int(self.rng.integers(2**31)))
         self.initial = state
         self.reached.add(current_subgoal(state, d.signature))
@@ -97,7 +104,7 @@ class Hierarchy:
             att = d.attempt(p, self.option, c.trials, self.rng, c.option.eta, epsilon=self.trial_epsilon)
             t = att.transition
             self.table.record(here, p, att.outcomes, att.success_reward)
-            done = goal in t.next_state
+            done = goal_holds(goal, t.next_state)
             r = self.table.extrinsic(here, p) + (c.goal_bonus if done else 0.0)
             self.observe(t, r, done)
             self.q.update(state, p, r, t.next_state, [] if done else d.offered(t.next_state), done)

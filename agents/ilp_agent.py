@@ -42,7 +42,7 @@ from hilp.logic.transitions import Transition, current_subgoal
 from . import explore
 from .explore import canonical as canonical_state
 
-from .hierarchy import AgentConfig, EpisodeResult, Hierarchy
+from .hierarchy import AgentConfig, EpisodeResult, Hierarchy, goal_holds
 from .rule_model import ModelConfig, RuleModel
 
 
@@ -132,7 +132,7 @@ class ILPAgent(Hierarchy):
             p = self.q.act(state, offered, eps, self.rng)
             here = current_subgoal(state, d.signature)
             pred = self.model.predict(state, p)
-            done = goal in pred.next_state
+            done = goal_holds(goal, pred.next_state)
             beyond = pred.success and current_subgoal(pred.next_state, d.signature) not in self.reached
             r = self.table.extrinsic(here, p)
             if not pred.success:

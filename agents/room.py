@@ -120,6 +120,12 @@ class RoomDomain:
         return list(out)
 
     # -- the low level ---------------------------------------------------------------------------
+    def make_option(self, config, seed: int):
+        """The shared goal-conditioned DQN option over this domain's network input."""
+        from .options import DQNOption
+
+        return DQNOption(self.n_inputs, self.n_actions, config, seed)
+
     def direction(self, here: int, goal: int) -> int:
         """Index into up, right, down, left of ``goal`` seen from ``here`` on the lattice, or -1."""
         (r0, c0), (r1, c1) = self._pos[here], self._pos[goal]

@@ -53,6 +53,7 @@ class TrainConfig:
     episodes: int = 100  # real episodes to train for (model episodes come on top)
     seed: int = 0  # seed of every random choice: the same seed gives the same run
     curve_every: int = 10  # real episodes between redraws of curve.png
+    pretrain: int = 0  # robot_nav: low-level steps of pre-training the shared PPO option on random targets (counted in env_steps)
 
 
 def make_domain(cfg: TrainConfig, agent_cfg: AgentConfig):
@@ -61,7 +62,9 @@ def make_domain(cfg: TrainConfig, agent_cfg: AgentConfig):
 
         return RoomDomain(cfg.map, budget=agent_cfg.budget)
     if cfg.env == "robot_nav":
-        raise InputError("--env", "robot_nav agents are not implemented yet (issue 6, part 6); use --env room")
+        from .nav_domain import RobotNavDomain
+
+        return RobotNavDomain(cfg.map, pretrain=cfg.pretrain)
     raise InputError("--env", f"unknown environment {cfg.env!r}; expected room or robot_nav")
 
 

@@ -44,6 +44,7 @@ def add_arguments(p) -> None:
     p.add_argument("--rules", metavar="FILE", help="start the ilp agent from this rule file (transfer, or rules edited by hand)")
     p.add_argument("--resume", action="store_true", help="continue the run in DIR from its last checkpoint")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--pretrain", type=int, default=0, metavar="STEPS", help="robot_nav: pre-train the shared PPO option for STEPS low-level steps on random targets first; they count in env_steps (default 0)")
     add_config_arguments(p, AgentConfig, "", "hierarchy")
     add_config_arguments(p, OptionConfig, "option", "options (DQN)")
     add_config_arguments(p, HighLevelConfig, "high", "high level (tabular Q)")
@@ -67,7 +68,7 @@ def run(args) -> int:
 
     if args.episodes < 1:
         raise InputError("--episodes", f"must be at least 1, got {args.episodes}")
-    cfg = TrainConfig(env=args.env, map=args.map, agent=args.agent, episodes=args.episodes, seed=args.seed)
+    cfg = TrainConfig(env=args.env, map=args.map, agent=args.agent, episodes=args.episodes, seed=args.seed, pretrain=args.pretrain)
     agent_cfg = config_from_arguments(
         args, AgentConfig, "",
         option=config_from_arguments(args, OptionConfig, "option"),

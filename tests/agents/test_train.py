@@ -94,3 +94,13 @@ def test_help_of_settings_comes_from_the_dataclass_comments(capsys):
     text = capsys.readouterr().out
     assert "ξ1: penalty for an unlearnable subtask" in text
     assert "--option-eta" in text and "--ilp-model-episodes" in text
+
+
+@pytest.mark.parametrize("agent", ["hdqn", "ilp", "sdrl"])
+def test_train_runs_on_robot_nav(agent, tmp_path):
+    out = tmp_path / agent
+    args = ["train", "--env", "robot_nav", "--layout", "train", "--agent", agent, "--episodes", "1", "--trials", "1", "--t-max", "2", "--out", str(out), "--no-progress"]
+    assert main(args) == 0
+    real = [r for r in rows(out / "metrics.csv") if r["model_episode"] == "0"]
+    assert len(real) == 1 and int(real[0]["env_steps"]) > 0
+    assert len((out / "transitions.jsonl").read_text().splitlines()) == int(real[0]["high_steps"])
