@@ -22,13 +22,15 @@ it play on there would teach the high level that the frontier is a dead end.
 
 Real episodes are directed by planning in the learned rules (:mod:`.explore`): with probability
 1 − ε the agent attempts the first subgoal of the shortest plan, in the current rules, to the goal;
-when the rules know no way there, the first subgoal of the shortest plan to a frontier (a room
-named by a known corridor or lock, never entered, attempted from a state from which it was tried
-fewer than ``frontier_tries`` times). A subgoal the rules predicted achievable that failed ``replan_after``
-times in this episode is left out of the plans for the rest of it (the rules are re-learned after it). Otherwise (probability ε, or no plan), the ε-greedy choice
-of the Q table among the subgoals on offer that the current rules predict achievable (all of them
-while there are no rules, or none is predicted), except for a share ``try_unpredicted`` of the
-ε-draws, which are among all the subgoals on offer.
+when the rules know no way there, the first subgoal of a plan to a frontier (a room named by a
+known corridor or lock and entered fewer than ``frontier_visits`` times, attempted from a state
+from which it was tried fewer than ``frontier_tries`` times; the target is kept for the episode).
+A subgoal the rules predicted achievable that failed ``replan_after`` times in this episode is
+left out of the plans for the rest of it (the rules are re-learned after it). Otherwise
+(probability ε, or no plan), the ε-greedy choice of the Q table among the subgoals on offer that
+the current rules predict achievable (all of them while there are no rules, or none is
+predicted), except for a share ``try_unpredicted`` of the ε-draws, which are among all the
+subgoals on offer.
 """
 
 from __future__ import annotations
@@ -41,7 +43,6 @@ from hilp.logic.transitions import Transition, current_subgoal
 
 from . import explore
 from .explore import canonical as canonical_state
-
 from .hierarchy import AgentConfig, EpisodeResult, Hierarchy, goal_holds
 from .rule_model import ModelConfig, RuleModel
 

@@ -125,8 +125,13 @@ def main(argv=None) -> int:
             if agent == base:
                 continue
             mb, censored = bounds[base]
-            rel = "≤" if censored and not bounds[agent][1] else "≈"
-            print(f"ratio {agent}/{base}: {rel} {m / mb:.2f}" + (f"  ({base} did not reach 90 % on every seed: its run's total steps count)" if censored else ""))
+            mine = bounds[agent][1]
+            if censored and mine:
+                print(f"ratio {agent}/{base}: no bound (neither reached 90 % on every seed)")
+                continue
+            rel = "≤" if censored else "≥" if mine else "="
+            note = f"  ({base if censored else agent} did not reach 90 % on every seed: a run's total steps count for it)" if censored or mine else ""
+            print(f"ratio {agent}/{base}: {rel} {m / mb:.2f}{note}")
     plot(paths, out / "sample_efficiency.png")
     print(f"curves: {out / 'sample_efficiency.png'}")
     return 0
