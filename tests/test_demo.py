@@ -1,10 +1,10 @@
-"""`make demo`'s job runs end to end and learns the room rules from the log it records."""
+"""`make demo`'s job runs end to end: record, induce, check, plan, train (a short run here)."""
 
 from hilp.cli import main
 
 
 def test_demo_records_induces_checks_and_plans(tmp_path, capsys):
-    assert main(["demo", "--out", str(tmp_path)]) == 0
+    assert main(["demo", "--out", str(tmp_path), "--train-episodes", "2"]) == 0
     out = capsys.readouterr().out
     learned = (tmp_path / "room_learned.lp").read_text()
     assert "reach_room(Y) :- cur_act(X,Y), connect(X,Y)." in learned
@@ -12,3 +12,4 @@ def test_demo_records_induces_checks_and_plans(tmp_path, capsys):
     # every check the demo runs scores the rules 1.0
     assert out.count("precondition accuracy: 1.0000") == 4
     assert "1. reach_room(2)" in out and "3. reach_room(3)" in out
+    assert (tmp_path / "train_ilp" / "metrics.csv").is_file() and (tmp_path / "train_ilp" / "rules.lp").is_file()

@@ -11,13 +11,15 @@ DESCRIPTION = """\
 The main job on built-in defaults: checks the shipped reference rules of every domain against the
 shipped example logs and simulates a transition; records a room log on the train map, checks the
 reference rules against it, learns rules from it with `hilp induce`, prints them and checks them,
-and plans with the learned rules. Outputs go to --out (default demo_out/).
+plans with the learned rules, and trains the paper's agent (`hilp train --agent ilp`) on the train
+map, printing the rules it learned from its own experience. Outputs go to --out (default demo_out/).
 """
 
 
 def add_arguments(p) -> None:
     p.add_argument("--out", default="demo_out", help="folder for the demo's files (default demo_out/)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--train-episodes", type=int, default=60, metavar="N", help="real episodes of `hilp train` (default 60; 0 skips training)")
 
 
 def _run(argv: list[str]) -> None:
@@ -56,4 +58,11 @@ def run(args) -> int:
         "plan", str(learned), "--signature", signature, "--goal", "reach_room(3)",
         "--state", "reach_room(1). connect(1,2). connect(2,1). lock(1,3,red). lock(3,1,red). room_has_key_color(2,red).",
     ])
+    if args.train_episodes > 0:
+        run_dir = out / "train_ilp"
+        _run(["train", "--env", "room", "--map", "train", "--agent", "ilp", "--episodes", str(args.train_episodes),
+              "--seed", str(args.seed), "--out", str(run_dir), "--no-progress"])
+        print(f"$ cat {run_dir / 'rules.lp'}")
+        print((run_dir / "rules.lp").read_text())
+        print(f"learning curve: {run_dir / 'curve.png'}; per-episode metrics: {run_dir / 'metrics.csv'}")
     return 0
