@@ -199,7 +199,7 @@ hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as ato
 
     def symbolic_state(self) -> frozenset:
         """The atoms of the current state (see :mod:`hilp.envs.robot_nav.labels`)."""
-        return (
+        return frozenset(
             {labels.subgoal(self._at)}
             | labels.properties(self.layout.circles, self._connected)
             | labels.events(self._visited)

@@ -150,3 +150,11 @@ def test_record_is_reproducible_and_labelled():
     assert a == b
     assert {t.env for t in a} == {"robot_nav:train"} and [t.episode for t in a] == sorted(t.episode for t in a)
     assert all(t.steps > 0 and math.isfinite(t.reward) for t in a)
+
+
+def test_symbolic_state_is_an_immutable_set():
+    import gymnasium as gym
+
+    env = gym.make("hilp/RobotNav-v0", layout="train")
+    env.reset(seed=0)
+    assert isinstance(env.unwrapped.symbolic_state(), frozenset)
