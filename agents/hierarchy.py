@@ -23,7 +23,7 @@ import numpy as np
 from hilp.logic.contract import observed_properties
 from hilp.logic.transitions import Transition, current_subgoal
 
-from .high_level import HighLevelConfig, TabularQ, epsilon_at
+from .high_level import HighLevelConfig, epsilon_at, make_high_level
 from .options import OptionConfig
 from .subtasks import RewardConfig, SubtaskTable
 
@@ -68,7 +68,7 @@ class Hierarchy:
         self.seed = seed
         self.rng = np.random.default_rng(seed)
         self.option = domain.make_option(config.option, seed)
-        self.q = TabularQ(domain.signature, config.high, domain.ignore)
+        self.q = make_high_level(domain.signature, config.high, domain.ignore, seed)
         self.table = SubtaskTable(config.reward)
         self.known: frozenset = frozenset()  # every property observed on this map so far
         self.initial: Optional[frozenset] = None  # the labelled start state of a real episode
@@ -140,7 +140,10 @@ class Hierarchy:
 
     # -- checkpoints -----------------------------------------------------------------------------
     def tensors(self) -> dict:
-        return {"option": self.option.state_dict()}
+        out = {"option": self.option.state_dict()}
+        if hasattr(self.q, "state_dict"):
+            out["high"] = self.q.state_dict()
+        return out
 
     def to_json(self) -> dict:
         return {
@@ -158,6 +161,8 @@ class Hierarchy:
         from hilp.logic.asp import parse_atom
 
         self.option.load_state_dict(tensors["option"])
+        if hasattr(self.q, "load_state_dict"):
+            self.q.load_state_dict(tensors["high"])
         self.rng.bit_generator.state = state["rng"]
         self.q.load_json(state["q"])
         self.table.load_json(state["table"])

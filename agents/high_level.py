@@ -33,7 +33,21 @@ class HighLevelConfig:
     gamma: float = 0.95  # high-level discount per subgoal step
     eps_start: float = 0.3  # high-level ε at the first episode (Appendix C)
     eps_end: float = 0.03  # high-level ε at the last episode (Appendix C)
-    q_init: float = 0.0  # initial Q value of an untried (state, subgoal)
+    q_init: float = 0.0  # initial Q value of an untried (state, subgoal) (tabular)
+    kind: str = "tabular"  # high-level learner: tabular (a Q table) or dqn (a network over hashed atoms, agents/high_dqn.py)
+
+
+def make_high_level(signature: Signature, config: HighLevelConfig, ignore: Iterable[str] = (), seed: int = 0):
+    """The high-level learner ``config.kind`` names."""
+    if config.kind == "tabular":
+        return TabularQ(signature, config, ignore)
+    if config.kind == "dqn":
+        from .high_dqn import DeepQ
+
+        return DeepQ(signature, config, ignore, seed)
+    from hilp.logic.errors import HilpError
+
+    raise HilpError(f"--high-kind must be tabular or dqn, got {config.kind!r}")
 
 
 def epsilon_at(config: HighLevelConfig, episode: int, episodes: int) -> float:
