@@ -24,7 +24,7 @@ from torch import nn
 from hilp.logic.contract import dynamic_atoms
 from hilp.logic.signature import Signature
 
-from .high_level import HighLevelConfig, TabularQ
+from .high_level import EpsilonGreedy, HighLevelConfig, TabularQ
 
 STATE_DIMS, SUBGOAL_DIMS = 256, 64
 HIDDEN, LR, BATCH, CAPACITY, TARGET_EVERY = 64, 1e-3, 32, 5000, 200
@@ -35,7 +35,7 @@ def hashed(texts: Iterable[str], dims: int) -> list:
     return sorted({zlib.crc32(t.encode()) % dims for t in texts})
 
 
-class DeepQ:
+class DeepQ(EpsilonGreedy):
     """Q(ŝ, p) = MLP([φ(ŝ), ψ(p)]): a 2-layer network of 64 ReLU units over hashed atom features."""
 
     def __init__(self, signature: Signature, config: HighLevelConfig = HighLevelConfig(), ignore: Iterable[str] = (), seed: int = 0):
@@ -72,16 +72,6 @@ class DeepQ:
     def values(self, state: frozenset, subgoals: Sequence) -> np.ndarray:
         with torch.no_grad():
             return self.net(self._inputs(self._state_features(state), subgoals)).squeeze(1).double().numpy()
-
-    def act(self, state: frozenset, subgoals: Sequence, epsilon: float, rng: np.random.Generator):
-        if rng.random() < epsilon:
-            return subgoals[int(rng.integers(len(subgoals)))]
-        return self.greedy(state, subgoals, rng)
-
-    def greedy(self, state: frozenset, subgoals: Sequence, rng: np.random.Generator):
-        v = self.values(state, subgoals)
-        best = np.flatnonzero(v >= v.max() - 1e-9)
-        return subgoals[int(best[int(rng.integers(len(best)))]) if len(best) > 1 else int(best[0])]
 
     def update(self, state: frozenset, subgoal, reward: float, next_state: frozenset, next_subgoals: Sequence, done: bool) -> None:
         self.replay.append((self._state_features(state), str(subgoal), float(reward), self._state_features(next_state), [str(g) for g in next_subgoals], bool(done)))

@@ -56,7 +56,21 @@ def epsilon_at(config: HighLevelConfig, episode: int, episodes: int) -> float:
     return config.eps_start + frac * (config.eps_end - config.eps_start)
 
 
-class TabularQ:
+class EpsilonGreedy:
+    """Acting on ``self.values(state, subgoals)``: ε-greedy, ties broken at random."""
+
+    def act(self, state: frozenset, subgoals: Sequence, epsilon: float, rng: np.random.Generator):
+        if rng.random() < epsilon:
+            return subgoals[int(rng.integers(len(subgoals)))]
+        return self.greedy(state, subgoals, rng)
+
+    def greedy(self, state: frozenset, subgoals: Sequence, rng: np.random.Generator):
+        v = self.values(state, subgoals)
+        best = np.flatnonzero(v >= v.max() - 1e-9)
+        return subgoals[int(best[int(rng.integers(len(best)))]) if len(best) > 1 else int(best[0])]
+
+
+class TabularQ(EpsilonGreedy):
     """Q(ŝ, p) in a dict keyed by the state's text key and the subgoal's text."""
 
     def __init__(self, signature: Signature, config: HighLevelConfig = HighLevelConfig(), ignore: Iterable[str] = ()):
@@ -79,16 +93,6 @@ class TabularQ:
     def values(self, state: frozenset, subgoals: Sequence) -> np.ndarray:
         row = self.q.get(self.key(state), {})
         return np.array([row.get(str(g), self.config.q_init) for g in subgoals], dtype=np.float64)
-
-    def act(self, state: frozenset, subgoals: Sequence, epsilon: float, rng: np.random.Generator):
-        if rng.random() < epsilon:
-            return subgoals[int(rng.integers(len(subgoals)))]
-        return self.greedy(state, subgoals, rng)
-
-    def greedy(self, state: frozenset, subgoals: Sequence, rng: np.random.Generator):
-        v = self.values(state, subgoals)
-        best = np.flatnonzero(v >= v.max() - 1e-9)
-        return subgoals[int(best[int(rng.integers(len(best)))]) if len(best) > 1 else int(best[0])]
 
     def update(self, state: frozenset, subgoal, reward: float, next_state: frozenset, next_subgoals: Sequence, done: bool) -> None:
         c = self.config
