@@ -57,6 +57,13 @@ def load_query(args) -> tuple:
     return sig, rules, state, subgoal, observed
 
 
+def add_env_source(parser: argparse.ArgumentParser) -> None:
+    """--env, and --map (room) or --layout (robot_nav): read back with :func:`env_source`."""
+    parser.add_argument("--env", choices=ENVS, required=True, help="which environment")
+    parser.add_argument("--map", help="room map: a built-in name (train, test1, test2) or a map file")
+    parser.add_argument("--layout", help="robot_nav layout: a built-in name (train, test1, test2) or a JSON file")
+
+
 def env_source(args) -> str:
     """The --map (room) or --layout (robot_nav) argument of an environment command."""
     from hilp.logic.errors import HilpError

@@ -6,7 +6,7 @@ import importlib
 
 from tqdm import tqdm
 
-from hilp.commands._common import ENVS, env_source
+from hilp.commands._common import add_env_source, env_source
 from hilp.logic.transitions import write_log
 
 NAME = "record"
@@ -23,9 +23,7 @@ examples:
 
 
 def add_arguments(p) -> None:
-    p.add_argument("--env", choices=ENVS, required=True, help="which environment")
-    p.add_argument("--map", help="room map: a built-in name (train, test1, test2) or a map file")
-    p.add_argument("--layout", help="robot_nav layout: a built-in name (train, test1, test2) or a JSON file")
+    add_env_source(p)
     p.add_argument("--episodes", type=int, default=20, help="episodes to run (default 20)")
     p.add_argument("--seed", type=int, default=0, help="random seed; the same seed writes the same log (default 0)")
     p.add_argument("--noise", type=float, default=0.0, help="fraction of would-be successful subtasks recorded as failures (default 0)")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import importlib
 
-from hilp.commands._common import ENVS, env_source
+from hilp.commands._common import add_env_source, env_source
 
 NAME = "render"
 HELP = "draw a map or layout as a PNG picture"
@@ -19,9 +19,7 @@ examples:
 
 
 def add_arguments(p) -> None:
-    p.add_argument("--env", choices=ENVS, required=True, help="which environment")
-    p.add_argument("--map", help="room map: a built-in name or a map file")
-    p.add_argument("--layout", help="robot_nav layout: a built-in name or a JSON file")
+    add_env_source(p)
     p.add_argument("--seed", type=int, default=0, help="seed for randomly placed objects (default 0)")
     p.add_argument("-o", "--output", required=True, help="the PNG file to write")
 
