@@ -103,7 +103,7 @@ def direct(start: frozenset, goal, nodes: dict, known: frozenset, entered: dict,
     while the model still reaches its state, so the walk does not flip between equally good
     frontiers as the search's start moves."""
     for k, node in nodes.items():
-        if (goal <= node.state if isinstance(goal, frozenset) else goal in node.state):
+        if goal <= node.state:
             steps = path_to(nodes, k)
             if steps:
                 return steps[0], "goal", None

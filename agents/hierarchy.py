@@ -4,7 +4,7 @@ solving them through the subtask solver, the subtask table giving eq. (2)'s extr
 :meth:`Hierarchy.real_episode` is the real-episode branch of Algorithm 1 (lines 4–17, 23–25): reset,
 label, choose p ε-greedily among the subgoals on offer, attempt it K times, update t and n,
 compute r_e, move to ŝ' (ŝ itself when every trial failed), update Q. The episode ends when the
-environment's symbolic goal (``info["goal"]``, e.g. ``reach_room(16)``) holds or after ``t_max``
+domain's goal (a set of atoms, e.g. ``{reach_room(16)}``) holds or after ``t_max``
 high-level steps. Reaching the goal adds ``goal_bonus`` to that step's r_e (the paper gives 10 for
 finishing the robot-navigation task, Appendix D; hilp does the same in every domain).
 
@@ -25,18 +25,19 @@ from hilp.logic.transitions import Transition, current_subgoal
 
 from .high_level import HighLevelConfig, epsilon_at, make_high_level
 from .options import OptionConfig
+from .solver import attempt
 from .subtasks import RewardConfig, SubtaskTable
 
 
 @dataclass(frozen=True)
 class AgentConfig:
     trials: int = 10  # K: trials of one subtask from the same start state (Algorithm 1, line 9)
-    budget: int = 12  # low-level steps one trial may take (crossing a room and its corridor takes at most 6)
     t_max: int = 40  # T_max: high-level steps in one episode
     goal_bonus: float = 10.0  # extra extrinsic reward on the step that reaches the episode's goal
-    option: OptionConfig = field(default_factory=OptionConfig)
-    high: HighLevelConfig = field(default_factory=HighLevelConfig)
-    reward: RewardConfig = field(default_factory=RewardConfig)
+    pretrain: int = 0  # low-level steps of pre-training the option before the first episode, where the domain offers it (robot_nav); counted in env_steps
+    option: OptionConfig = field(default_factory=OptionConfig)  # options (DQN; domains with options of their own ignore it)
+    high: HighLevelConfig = field(default_factory=HighLevelConfig)  # high level (tabular Q or DQN)
+    reward: RewardConfig = field(default_factory=RewardConfig)  # extrinsic reward, eq. (2)
 
 
 @dataclass
@@ -52,9 +53,9 @@ class EpisodeResult:
     transitions: list = field(default_factory=list)
 
 
-def goal_holds(goal, state: frozenset) -> bool:
-    """The episode's goal holds in ``state``: one atom (rooms) or a set of atoms that must all hold."""
-    return goal <= state if isinstance(goal, frozenset) else goal in state
+def goal_holds(goal: frozenset, state: frozenset) -> bool:
+    """The episode's goal, a set of atoms, holds in ``state``: every atom of it does."""
+    return goal <= state
 
 
 class Hierarchy:
@@ -89,8 +90,8 @@ class Hierarchy:
     def real_episode(self, episodes: int) -> EpisodeResult:
         d, c = self.domain, self.config
         eps = self.epsilon(episodes)
-        if self.real_episodes == 0 and hasattr(d, "prepare"):
-            self.env_steps += d.prepare(self.option, self.seed)  # pre-training steps count too
+        if self.real_episodes == 0:
+            self.env_steps += d.pretrain(self.option, c.pretrain, self.seed)  # pre-training steps count too
         state = d.reset(seed=int(self.rng.integers(2**31)))
         self.initial = state
         self.reached.add(current_subgoal(state, d.signature))
@@ -98,16 +99,16 @@ class Hierarchy:
         out = EpisodeResult(False, False, 0.0, 0, 0, eps)
         for _ in range(c.t_max):
             self.known |= observed_properties(state, d.signature)
-            offered = d.offered(state)
+            offered = d.subgoals(state)
             p = self.choose(state, offered, eps)
             here = current_subgoal(state, d.signature)
-            att = d.attempt(p, self.option, c.trials, self.rng, c.option.eta, epsilon=self.trial_epsilon)
+            att = attempt(d, p, self.option, c.trials, d.budget, self.rng, learn=True, epsilon=self.trial_epsilon)
             t = att.transition
             self.table.record(here, p, att.outcomes, att.success_reward)
             done = goal_holds(goal, t.next_state)
             r = self.table.extrinsic(here, p) + (c.goal_bonus if done else 0.0)
             self.observe(t, r, done)
-            self.q.update(state, p, r, t.next_state, [] if done else d.offered(t.next_state), done)
+            self.q.update(state, p, r, t.next_state, [] if done else d.subgoals(t.next_state), done)
             out.transitions.append(replace(t, episode=self.real_episodes))
             out.high_steps += 1
             out.env_steps += t.steps
@@ -140,10 +141,7 @@ class Hierarchy:
 
     # -- checkpoints -----------------------------------------------------------------------------
     def tensors(self) -> dict:
-        out = {"option": self.option.state_dict()}
-        if hasattr(self.q, "state_dict"):
-            out["high"] = self.q.state_dict()
-        return out
+        return {"option": self.option.state_dict(), "high": self.q.state_dict()}
 
     def to_json(self) -> dict:
         return {
@@ -161,8 +159,7 @@ class Hierarchy:
         from hilp.logic.asp import parse_atom
 
         self.option.load_state_dict(tensors["option"])
-        if hasattr(self.q, "load_state_dict"):
-            self.q.load_state_dict(tensors["high"])
+        self.q.load_state_dict(tensors["high"])
         self.rng.bit_generator.state = state["rng"]
         self.q.load_json(state["q"])
         self.table.load_json(state["table"])

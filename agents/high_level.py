@@ -103,6 +103,13 @@ class TabularQ(EpsilonGreedy):
         self.updates += 1
 
     # -- checkpoints -----------------------------------------------------------------------------
+    def state_dict(self) -> dict:
+        """No tensors: the table is plain JSON (:meth:`to_json`)."""
+        return {}
+
+    def load_state_dict(self, d: dict) -> None:
+        """Nothing to load: see :meth:`load_json`."""
+
     def to_json(self) -> dict:
         return {"q": self.q, "updates": self.updates}
 

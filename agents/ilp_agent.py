@@ -35,7 +35,7 @@ subgoals on offer.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Optional
 
 from hilp.logic.rulefile import RuleFile
@@ -55,7 +55,7 @@ class ILPConfig:
     frontier_tries: int = 20  # real attempts of a frontier subgoal from one symbolic state before it is given up (least tried first)
     replan_after: int = 2  # failures in one episode of a subgoal the rules call achievable before plans avoid it
     frontier_visits: int = 3  # a room stays on the frontier until entered this many times in real episodes
-    model: ModelConfig = ModelConfig()
+    model: ModelConfig = field(default_factory=ModelConfig)  # rule model
 
 
 class ILPAgent(Hierarchy):
@@ -88,7 +88,7 @@ class ILPAgent(Hierarchy):
         """(subgoal, why): the next subgoal of a plan in the learned rules, or (None, "none")."""
         d = self.domain
         start = state | self.known
-        nodes = explore.search(start, self.model.predict_many, lambda s: d.offered(s), self.q.key, frozenset(d.ignore), frozenset(k for k, n in self.failed.items() if n >= self.ilp.replan_after))
+        nodes = explore.search(start, self.model.predict_many, d.subgoals, self.q.key, frozenset(d.ignore), frozenset(k for k, n in self.failed.items() if n >= self.ilp.replan_after))
         step, why, self.target = explore.direct(start, d.goal, nodes, self.known, self.entered, self.tries, d.signature, self.ilp.frontier_tries, self.ilp.frontier_visits, self.target)
         return step, why
 
@@ -129,7 +129,7 @@ class ILPAgent(Hierarchy):
         goal = d.goal
         out = EpisodeResult(True, False, 0.0, 0, 0, eps)
         for _ in range(c.t_max):
-            offered = d.offered(state)
+            offered = d.subgoals(state)
             p = self.q.act(state, offered, eps, self.rng)
             here = current_subgoal(state, d.signature)
             pred = self.model.predict(state, p)
@@ -139,7 +139,7 @@ class ILPAgent(Hierarchy):
             if not pred.success:
                 r = min(r, -c.reward.xi0)
             r += c.goal_bonus if done else 0.0
-            self.q.update(state, p, r, pred.next_state, [] if done else d.offered(pred.next_state), done)
+            self.q.update(state, p, r, pred.next_state, [] if done else d.subgoals(pred.next_state), done)
             out.high_steps += 1
             out.ret += r
             state = pred.next_state

@@ -17,13 +17,11 @@ robot navigation) on the step that visits Y, the environment's reward otherwise 
 10 if a side visit completes the whole task, which also ends the trial: the world stops there). A
 trial that reaches T_s steps is truncated and bootstraps V(x'); a visit of Y is terminal.
 
-Plugging in:
-
-- as a plain policy of :class:`hilp.envs.robot_nav.subtask.Subtasks` (``start``/``act``), acting
-  only: ``Subtasks(env, trials=10).attempt(subgoal, option)``;
-- learning while it solves subtasks: :class:`LearningSubtasks` (the same attempts, every low-level
-  step feeding the option's PPO buffer), or :meth:`NavOption.run_trial` directly;
-- pre-training: :func:`train_goal_option`, episodes of random reachable targets (below).
+Plugging in: a :class:`NavOption` is a :class:`hilp.agents.domain.Option`, so the subtask solver
+runs it on the robot-navigation domain (:class:`hilp.agents.domains.robot_nav.RobotNavDomain`):
+``solver.attempt(domain, subgoal, option, K, T_s, rng, learn=True)`` for K trials from the saved
+world, every low-level step feeding the option's PPO buffer; :func:`trial` for one; and
+:func:`train_goal_option` for pre-training on episodes of random reachable targets (below).
 """
 
 from __future__ import annotations
@@ -31,36 +29,20 @@ from __future__ import annotations
 import logging
 import math
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable, Optional
 
 import numpy as np
 import torch
 
 from hilp.envs.robot_nav import labels
-from hilp.envs.robot_nav.subtask import Subtasks
 
-from .ppo import PPOAgent, PPOConfig
+from .nav_config import NavOptionConfig, PPOConfig  # noqa: F401  (PPOConfig re-exported)
+from .ppo import PPOAgent
+from .solver import run_trial
 
 log = logging.getLogger(__name__)
 N_ACTIONS = 2
-
-
-@dataclass(frozen=True)
-class NavOptionConfig:
-    eta: float = 1.0  # η of eq. (1): intrinsic reward on the step that visits the target (Appendix D)
-    per_subgoal: bool = False  # one policy per circle on the bare observation (the paper's o_p) instead of one goal-conditioned policy
-    budget: int = 300  # T_s: steps one trial may take (the connect threshold, Appendix D)
-    chain: int = 4  # train_goal_option: targets driven to one after another in an episode before a reset
-    curriculum: bool = True  # train_goal_option: start some trials near the target, farther as they succeed
-    init_forward: float = 0.5  # initial mean of the forward action: an untrained policy drives about rather than jittering in place
-    near_prob: float = 0.5  # chance that a training trial starts near its target while the curriculum runs
-    near_start: float = 1.0  # metres: the farthest near start at first (from the target's centre)
-    near_step: float = 0.5  # metres added to it each time near trials succeed often enough
-    near_end: float = 6.0  # metres: the curriculum ends once near starts reach this far
-    near_rate: float = 0.8  # success rate over the last near_window near trials that widens the starts
-    near_window: int = 20  # near trials the curriculum's success rate is measured over
-    ppo: PPOConfig = field(default_factory=PPOConfig)
 
 
 @dataclass(frozen=True)
@@ -78,17 +60,24 @@ def input_scale(env) -> np.ndarray:
 
 
 class NavOption:
-    """PPO options over one robot-navigation layout (``env`` unwrapped or not).
+    """PPO options over one robot-navigation layout (``env`` unwrapped or not), a :class:`hilp.agents.domain.Option`.
 
-    ``deterministic`` makes :meth:`act` return the policy's mean; by default it samples, so the K
-    trials of a subtask from one saved state differ. ``seed`` fixes weights and action noise.
+    ``deterministic`` makes :meth:`act` return the policy's mean when not exploring; by default it
+    samples, so the K trials of a subtask from one saved state differ. ``seed`` fixes weights and
+    action noise. Its input is the domain's option input (``env.goal_observation(Y)``); the
+    per-subgoal form reads only the observation part of it.
     """
+
+    reads_input = True
+    epsilon = 0.0  # a PPO option explores by sampling its Gaussian policy, not by ε
 
     def __init__(self, env, config: NavOptionConfig = NavOptionConfig(), seed: int = 0, deterministic: bool = False):
         u = env.unwrapped
         self.config = config
+        self.eta = config.eta
         self.deterministic = deterministic
         self.seed = seed
+        self.n = u.n
         scale = input_scale(u)
         self._obs_size = u.observation_space.shape[0]
         if config.per_subgoal:
@@ -99,6 +88,7 @@ class NavOption:
             with torch.no_grad():
                 agent.model.actor[-1].bias[0] = config.init_forward
         self.steps = 0
+        self._current = next(iter(self.agents.values()))
 
     def agent(self, target: int) -> PPOAgent:
         key = target if self.config.per_subgoal else 0
@@ -106,43 +96,23 @@ class NavOption:
             raise ValueError(f"no per-subgoal option for circle {target}: this option set has circles 1..{len(self.agents)}")
         return self.agents[key]
 
-    def net_input(self, env, target: int) -> np.ndarray:
-        x = env.goal_observation(target)
+    def _input(self, x: np.ndarray) -> np.ndarray:
         return x[: self._obs_size] if self.config.per_subgoal else x
 
-    # -- the policy protocol of Subtasks ---------------------------------------------------------
-    def start(self, env, target: int) -> None:
-        self.agent(target)  # fails early for a circle without an option
+    # -- the Option protocol -------------------------------------------------------------------
+    def begin(self, subgoal, x) -> bool:
+        self._current = self.agent(labels.target_of(subgoal, self.n))  # fails early for a circle without an option
+        return True
 
-    def act(self, env, target: int) -> np.ndarray:
-        return self.agent(target).act(self.net_input(env, target), self.deterministic)
+    def act(self, x: np.ndarray, rng=None, explore: bool = False, epsilon=None) -> np.ndarray:
+        return self._current.act(self._input(x), self.deterministic and not explore)
 
-    # -- learning ------------------------------------------------------------------------------
-    def run_trial(self, env, target: int, budget: Optional[int] = None, learn: bool = True) -> TrialResult:
-        """One trial of at most ``budget`` (T_s) steps toward circle ``target`` on the unwrapped env,
-        from wherever the world is; with ``learn`` every step goes to PPO with eq. (1)'s reward."""
-        budget = self.config.budget if budget is None else int(budget)
-        agent = self.agent(target)
-        eta = self.config.eta
-        deterministic = self.deterministic and not learn
-        x = self.net_input(env, target)
-        reward = 0.0
-        for used in range(1, budget + 1):
-            a = agent.act(x, deterministic)
-            r, terminated, visit = env.advance(a)
-            reward += r
-            success = visit == target
-            done = success or terminated  # a side visit that completes the task ends the world too
-            if learn:
-                x2 = self.net_input(env, target)
-                agent.store(x, a, eta if success else r, x2, done, used == budget and not done)
-                self.steps += 1
-                x = x2
-            else:
-                x = self.net_input(env, target)
-            if done:
-                return TrialResult(success, used, reward)
-        return TrialResult(False, budget, reward)
+    def observe(self, x, a, r: float, x2, terminal: bool, truncated: bool, rng=None) -> None:
+        self._current.store(self._input(x), a, r, self._input(x2), terminal, truncated)
+        self.steps += 1
+
+    def remember(self, x, a, r: float, x2, terminal: bool) -> None:
+        """On-policy PPO learns only from its own steps: hindsight copies are not kept."""
 
     # -- checkpoints -----------------------------------------------------------------------------
     def state_dict(self) -> dict:
@@ -157,21 +127,11 @@ class NavOption:
         self.steps = int(d["steps"])
 
 
-class LearningSubtasks(Subtasks):
-    """:class:`Subtasks` whose trials run :meth:`NavOption.run_trial`, learning from every step.
-
-    The attempts are exactly those of ``Subtasks.attempt`` (K trials from the saved world, S' = S
-    when none succeeds); only the trial loop is the option's own, so it sees rewards and visits.
-    Pass ``learn=False`` to run the option's trials without training it.
-    """
-
-    def __init__(self, env, *, trials: int = 10, budget: Optional[int] = None, learn: bool = True):
-        super().__init__(env, trials=trials, budget=budget)
-        self.learn = learn
-
-    def trial(self, target: int, policy) -> tuple:
-        res = policy.run_trial(self.env, target, self.budget, learn=self.learn)
-        return res.steps, res.reward, res.success
+def trial(option: NavOption, domain, target: int, rng: np.random.Generator, learn: bool = True) -> TrialResult:
+    """One trial of at most T_s steps toward circle ``target`` from wherever the world is
+    (:func:`hilp.agents.solver.run_trial`); with ``learn`` every step goes to PPO with eq. (1)'s reward."""
+    t = run_trial(domain, labels.subgoal(target), option, option.config.budget, rng, learn=learn)
+    return TrialResult(t.success, t.steps, t.reward)
 
 
 # -- pre-training on random targets -----------------------------------------------------------------
@@ -220,7 +180,7 @@ class Curriculum:
             log.info("curriculum: near starts now within %.1f m", self.reach)
 
 
-def train_goal_option(option: NavOption, env, steps: int, *, callback: Optional[Callable[[int, dict], bool]] = None, every: int = 10000, seed: int = 0) -> dict:
+def train_goal_option(option: NavOption, domain, steps: int, *, callback: Optional[Callable[[int, dict], bool]] = None, every: int = 10000, seed: int = 0) -> dict:
     """Train ``option`` for about ``steps`` low-level steps on episodes of random targets.
 
     An episode resets the env (seeded from ``seed``), then drives to up to ``chain`` targets in turn,
@@ -228,9 +188,10 @@ def train_goal_option(option: NavOption, env, steps: int, *, callback: Optional[
     a trial of at most T_s steps learning from eq. (1); a failed trial or a solved task resets.
     While the :class:`Curriculum` runs, a trial starts near its target with chance ``near_prob``.
     ``callback(steps_done, stats)`` runs about every ``every`` steps; returning True stops early.
-    Returns the running statistics (trials, successes, curriculum reach).
+    Returns the running statistics (trials, successes, curriculum reach). ``domain`` is the
+    :class:`~hilp.agents.domains.robot_nav.RobotNavDomain` whose env the option drives.
     """
-    u = env.unwrapped
+    u = domain.u
     c = option.config
     rng = np.random.default_rng(seed)
     curriculum = Curriculum(c)
@@ -247,7 +208,7 @@ def train_goal_option(option: NavOption, env, steps: int, *, callback: Optional[
             continue
         target = int(rng.choice(targets))
         near = curriculum.active and rng.random() < c.near_prob and curriculum.place_near(u, target, rng)
-        res = option.run_trial(u, target, learn=True)
+        res = trial(option, domain, target, rng, learn=True)
         if near:
             curriculum.record(res.success)
         stats["steps"] += res.steps
@@ -264,14 +225,14 @@ def train_goal_option(option: NavOption, env, steps: int, *, callback: Optional[
     return stats
 
 
-def evaluate(option: NavOption, env, episodes: int, *, seed: int = 10_000, chain: int = 2, deterministic: bool = True) -> dict:
+def evaluate(option: NavOption, domain, episodes: int, *, seed: int = 10_000, chain: int = 2, deterministic: bool = True) -> dict:
     """Success of trials from natural states: per episode, a reset (seed + i), then up to ``chain``
     targets in turn (random among the reachable ones, from a seeded generator), no learning.
 
     Returns ``success`` over all trials, ``success_connect`` over those whose pair (here, target)
     has ``connect`` (the oracle arrives within T_s), their counts, and the mean steps of successes.
     """
-    u = env.unwrapped
+    u = domain.u
     rng = np.random.default_rng(seed)
     keep = option.deterministic
     option.deterministic = deterministic
@@ -286,7 +247,7 @@ def evaluate(option: NavOption, env, episodes: int, *, seed: int = 10_000, chain
                     break
                 target = int(rng.choice(targets))
                 connected = (labels.place_name(u.at), target) in u.connected()
-                res = option.run_trial(u, target, learn=False)
+                res = trial(option, domain, target, rng, learn=False)
                 n += 1
                 n_c += connected
                 ok += res.success

@@ -24,7 +24,7 @@ torch costs more in call overhead than the arithmetic); learning is torch.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
+from typing import Callable, Optional
 
 import numpy as np
 import torch
@@ -124,14 +124,21 @@ def dqn_update(q: QNetwork, target: QNetwork, optimizer: torch.optim.Optimizer, 
 
 
 class DQNOption:
-    """A goal-conditioned DQN option: ε-greedy acting, eq. (1) rewards, replay and updates.
+    """A goal-conditioned DQN option (a :class:`hilp.agents.domain.Option`): ε-greedy acting, eq. (1)
+    rewards, replay and updates.
 
-    ``act(x, rng)`` picks an action for the network input ``x`` (observation and goal features);
-    ``observe(x, a, r, x2, done, rng)`` stores a step and trains every ``train_every`` steps.
+    ``act(x, rng, explore, epsilon)`` picks an action for the network input ``x`` (observation and
+    goal features); ``observe(x, a, r, x2, terminal, truncated, rng)`` stores a step and trains every
+    ``train_every`` steps (a truncated step bootstraps like any non-terminal one). ``initiation(x)``,
+    when given, is the option's initiation set I_o: ``begin`` refuses a start whose input is outside it.
     """
 
-    def __init__(self, n_inputs: int, n_actions: int, config: OptionConfig = OptionConfig(), seed: int = 0):
+    reads_input = True
+
+    def __init__(self, n_inputs: int, n_actions: int, config: OptionConfig = OptionConfig(), seed: int = 0, initiation: Optional[Callable[[np.ndarray], bool]] = None):
         self.config = config
+        self.eta = config.eta
+        self.initiation = initiation
         self.n_actions = n_actions
         torch.manual_seed(seed)
         self.q = QNetwork(n_inputs, n_actions, config.hidden)
@@ -156,6 +163,9 @@ class DQNOption:
             self._weights = [(m.weight.detach().numpy().T.copy(), m.bias.detach().numpy().copy()) for m in layers]
         return int(np.argmax(numpy_forward(self._weights, x)))
 
+    def begin(self, subgoal, x: np.ndarray) -> bool:
+        return self.initiation is None or self.initiation(x)
+
     def act(self, x: np.ndarray, rng: np.random.Generator, explore: bool = True, epsilon: Optional[float] = None) -> int:
         """ε-greedy; ``epsilon`` overrides the step-count schedule (the solver passes a per-subtask one)."""
         eps = self.epsilon if epsilon is None else max(epsilon, self.config.eps_end)
@@ -167,9 +177,9 @@ class DQNOption:
         """Store a step without counting it or training (hindsight copies of real steps)."""
         self.replay.add(x, a, r, x2, done)
 
-    def observe(self, x, a, r, x2, done, rng: np.random.Generator) -> None:
+    def observe(self, x, a, r, x2, terminal: bool, truncated: bool, rng: np.random.Generator) -> None:
         c = self.config
-        self.replay.add(x, a, r, x2, done)
+        self.replay.add(x, a, r, x2, terminal)
         self.steps += 1
         if self.steps >= c.learning_starts and self.steps % c.train_every == 0:
             self.last_loss = dqn_update(self.q, self.target, self.optimizer, self.replay.sample(rng, c.batch), c.gamma)

@@ -30,26 +30,11 @@ import numpy as np
 import torch
 from torch import nn
 
+from .nav_config import PPOConfig  # noqa: E402  (re-exported: the settings live in a torch-free module)
+
 torch.set_num_threads(1)  # tiny networks: threads cost more than they give
 
 LOG_2PI = math.log(2.0 * math.pi)
-
-
-@dataclass(frozen=True)
-class PPOConfig:
-    gamma: float = 0.99  # discount factor γ (Table 3)
-    gae_lambda: float = 0.95  # GAE-λ (Table 3)
-    lr: float = 3e-4  # Adam learning rate (Table 3)
-    ent_coef: float = 0.003  # entropy coefficient (Table 3)
-    vf_coef: float = 0.5  # value-loss coefficient (Table 3)
-    clip_coef: float = 0.2  # PPO clipping ε (Table 3)
-    max_grad_norm: float = 1.0  # gradient clipping, global norm (Table 3)
-    minibatch_size: int = 16  # transitions per gradient step (Table 3)
-    n_steps: int = 2048  # transitions collected per update (not in the paper)
-    update_epochs: int = 4  # passes over a rollout per update (not in the paper)
-    hidden: int = 64  # units in each of the two hidden layers (Appendix D)
-    init_log_std: float = -0.5  # initial log standard deviation of the Gaussian policy
-    norm_adv: bool = True  # normalise advantages over the rollout
 
 
 def _mlp(n_in: int, n_out: int, hidden: int, out_gain: float) -> nn.Sequential:

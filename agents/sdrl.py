@@ -73,8 +73,8 @@ class SDRLAgent(Hierarchy):
         i = self.ids.get(k)
         if i is None:
             i = self.ids[k] = len(self.ids)
-        goal = self.domain.goal  # one atom (rooms) or a set of atoms that must all hold (robot_nav)
-        if goal <= state if isinstance(goal, frozenset) else goal in state:
+        goal = self.domain.goal  # a set of atoms that must all hold
+        if goal <= state:
             self.goals.add(i)
         return i
 

@@ -47,29 +47,19 @@ WINDOW = 20
 
 @dataclass(frozen=True)
 class TrainConfig:
-    env: str = "room"  # environment: room or robot_nav
-    map: str = "train"  # map (room) or layout (robot_nav): a built-in name or a file
+    env: str = "room"  # domain: a name registered in the hilp.domains entry point group (room, robot_nav, ...)
+    world: str = "train"  # the domain's world: a built-in name or a file (a room map, a robot_nav layout, ...)
     agent: str = "ilp"  # agent: ilp (the paper's method), hdqn or sdrl (baselines)
     episodes: int = 100  # real episodes to train for (model episodes come on top)
     seed: int = 0  # seed of every random choice: the same seed gives the same run
     curve_every: int = 10  # real episodes between redraws of curve.png
-    pretrain: int = 0  # robot_nav: low-level steps of pre-training the shared PPO option on random targets (counted in env_steps)
 
 
-def make_domain(cfg: TrainConfig, agent_cfg: AgentConfig):
-    if cfg.env == "room":
-        from .room import RoomDomain
+def make_agent(cfg: TrainConfig, agent_cfg: AgentConfig, ilp_cfg=None, rules_path: Optional[str] = None, domain_settings=None, sdrl_cfg=None):
+    """The agent ``cfg.agent`` on a fresh domain ``cfg.env`` (world ``cfg.world``, ``domain_settings``)."""
+    from .domain import make
 
-        return RoomDomain(cfg.map, budget=agent_cfg.budget)
-    if cfg.env == "robot_nav":
-        from .nav_domain import RobotNavDomain
-
-        return RobotNavDomain(cfg.map, pretrain=cfg.pretrain)
-    raise InputError("--env", f"unknown environment {cfg.env!r}; expected room or robot_nav")
-
-
-def make_agent(cfg: TrainConfig, agent_cfg: AgentConfig, ilp_cfg=None, rules_path: Optional[str] = None):
-    domain = make_domain(cfg, agent_cfg)
+    domain = make(cfg.env, cfg.world, domain_settings)
     rules = None
     if rules_path is not None:
         from hilp.logic.rulefile import load_rules
@@ -86,9 +76,9 @@ def make_agent(cfg: TrainConfig, agent_cfg: AgentConfig, ilp_cfg=None, rules_pat
 
         return HDQNAgent(domain, agent_cfg, cfg.seed)
     if cfg.agent == "sdrl":
-        from .sdrl import SDRLAgent
+        from .sdrl import SDRLAgent, SDRLConfig
 
-        return SDRLAgent(domain, agent_cfg, cfg.seed)
+        return SDRLAgent(domain, agent_cfg, cfg.seed, sdrl_cfg or SDRLConfig())
     raise InputError("--agent", f"unknown agent {cfg.agent!r}; expected one of {', '.join(AGENTS)}")
 
 
@@ -130,7 +120,7 @@ class Run:
     def _load(self, ck: Path) -> None:
         state = json.loads(ck.read_text(encoding="utf-8"))
         saved = state["config"]
-        for key in ("env", "map", "agent", "seed"):
+        for key in ("env", "world", "agent", "seed"):
             if saved[key] != getattr(self.cfg, key):
                 raise HilpError(f"{ck}: the run was started with --{key} {saved[key]}, not {getattr(self.cfg, key)}")
         tensors = torch.load(self.out / state["tensors"], weights_only=True)
@@ -144,7 +134,7 @@ class Run:
     def _write_rules(self) -> None:
         text = self.agent.rules_text()
         if text is not None:
-            header = f"% Rules learned by hilp train --agent {self.cfg.agent} on {self.cfg.env}:{self.cfg.map}, seed {self.cfg.seed}, after {self.agent.real_episodes} real episodes.\n"
+            header = f"% Rules learned by hilp train --agent {self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}, after {self.agent.real_episodes} real episodes.\n"
             atomic_write_text(self.out / "rules.lp", header + text)
 
     def _checkpoint(self) -> None:
@@ -199,7 +189,7 @@ class Run:
             self._checkpoint()
             played += 1
             if self.agent.real_episodes % self.cfg.curve_every == 0 or self.agent.real_episodes == self.cfg.episodes:
-                plot_curve(self.metrics_path, self.out / "curve.png", f"{self.cfg.agent} on {self.cfg.env}:{self.cfg.map}, seed {self.cfg.seed}")
+                plot_curve(self.metrics_path, self.out / "curve.png", f"{self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}")
             if progress:
                 progress(self)
 

@@ -9,8 +9,11 @@ One concept per module:
 - :mod:`.sensors`: lidars and body sensors, the observation vector;
 - :mod:`.env`: :class:`RobotNavEnv`, the Gymnasium environment;
 - :mod:`.labels`: atoms of ``rules/robot_nav/signature.lp``;
-- :mod:`.oracle`, :mod:`.subtask`: the oracle controller and ``achieve_obj(Y)`` options;
-- :mod:`.record`, :mod:`.render`: ``hilp record`` and ``hilp render``.
+- :mod:`.oracle`: the oracle controller;
+- :mod:`.render`: pictures for ``render()`` and ``hilp render``.
+
+The domain that hilp's agents, ``hilp record`` and ``hilp train`` see it through (subgoals, trials,
+the option's input, the explorer) is :mod:`hilp.agents.domains.robot_nav`.
 """
 
 from .layout import COLOURS, Layout, load_layout

@@ -60,7 +60,7 @@ hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as ato
 
     ## Symbolic interface
     :meth:`symbolic_state` gives the state's atoms (:mod:`hilp.envs.robot_nav.labels`);
-    :class:`hilp.envs.robot_nav.subtask.Subtasks` runs ``achieve_obj(Y)`` options on this env.
+    :mod:`hilp.agents.domains.robot_nav` runs ``achieve_obj(Y)`` options on this env.
 
     ## Version History
     - v0: initial version.

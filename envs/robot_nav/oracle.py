@@ -7,9 +7,8 @@ next one and driving forward as far as the heading allows. It is deterministic: 
 world it does the same thing, which is what lets ``connect`` (computed from the same route) agree
 with the physics.
 
-Any object with ``start(env, target)`` and ``act(env, target) -> action`` can run options in
-:class:`hilp.envs.robot_nav.subtask.Subtasks`; a learned option policy would read
-``env.goal_observation(target)`` in ``act``.
+The robot-navigation domain (:mod:`hilp.agents.domains.robot_nav`) wraps it as the oracle policy of
+``hilp record``.
 """
 
 from __future__ import annotations

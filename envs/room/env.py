@@ -41,7 +41,7 @@ class RoomEnv(gym.Env):
 
     The robot sees only its current room (partial observability, as in the paper). Its symbolic
     state L(s), the atoms of ``rules/room/signature.lp`` with properties as observed so far, is
-    :meth:`symbolic_state`; :mod:`hilp.envs.room.subtask` runs options between such states.
+    :meth:`symbolic_state`; :mod:`hilp.agents.domains.room` runs options between such states.
 
     ## Action Space
 

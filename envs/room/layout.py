@@ -7,6 +7,7 @@ list is several times faster than of a numpy array) except the per-room static o
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Union
 
 import numpy as np
 
@@ -161,3 +162,12 @@ class Layout:
         if held != NO_COLOR:
             out.add(self.has_key_atom[held])
         return frozenset(out)
+
+
+def goal_room(subgoal: Union[Atom, int]) -> int:
+    """The room of a ``reach_room(Y)`` atom (or the room number itself)."""
+    if isinstance(subgoal, Atom):
+        if subgoal.pred != "reach_room" or subgoal.arity != 1 or not isinstance(subgoal.args[0].value, int):
+            raise ValueError(f"a room subgoal is reach_room(Y) with Y a room number, got {subgoal}")
+        return subgoal.args[0].value
+    return int(subgoal)

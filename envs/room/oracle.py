@@ -20,7 +20,7 @@ from .layout import Layout, Passage
 
 
 class OraclePolicy:
-    """``OraclePolicy(env)(obs, goal_room) -> action | None``, reading the robot's knowledge from ``env``."""
+    """``OraclePolicy(env)(obs, goal) -> action | None``, reading the robot's knowledge from ``env`` (``goal`` a room)."""
 
     def __init__(self, env):
         self.env = env.unwrapped

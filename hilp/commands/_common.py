@@ -6,13 +6,10 @@ import argparse
 from pathlib import Path
 from typing import Optional
 
-from hilp.logic.errors import InputError
+from hilp.logic.errors import HilpError, InputError
 from hilp.logic.parse import parse_program
 from hilp.logic.rulefile import RuleFile, default_signature_path, load_rules
 from hilp.logic.signature import Signature
-
-ENVS = ("room", "robot_nav")
-
 
 def add_signature(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--signature", metavar="SIG", help="signature file (default: signature.lp beside the rule file)")
@@ -57,21 +54,33 @@ def load_query(args) -> tuple:
     return sig, rules, state, subgoal, observed
 
 
-def add_env_source(parser: argparse.ArgumentParser) -> None:
-    """--env, and --map (room) or --layout (robot_nav): read back with :func:`env_source`."""
-    parser.add_argument("--env", choices=ENVS, required=True, help="which environment")
-    parser.add_argument("--map", help="room map: a built-in name (train, test1, test2) or a map file")
-    parser.add_argument("--layout", help="robot_nav layout: a built-in name (train, test1, test2) or a JSON file")
+def add_env_source(parser: argparse.ArgumentParser, *, required: bool = True, default: Optional[str] = None) -> None:
+    """--env (any registered domain) and --world (aliases --map, --layout): read back with :func:`env_source`."""
+    from hilp.agents import domain
+
+    help_env = "the domain (environment): " + ", ".join(domain.names()) + (f" (default {default})" if default else "")
+    parser.add_argument("--env", required=required and default is None, default=default, metavar="NAME", help=help_env)
+    parser.add_argument("--world", "--map", "--layout", dest="world", metavar="NAME|FILE", help="the world inside the domain: " + "; ".join(_world_help()) + " (default: the domain's default world, train)")
 
 
-def env_source(args) -> str:
-    """The --map (room) or --layout (robot_nav) argument of an environment command."""
-    from hilp.logic.errors import HilpError
+def _world_help() -> list:
+    from hilp.agents import domain
 
-    source = args.map if args.env == "room" else args.layout
-    if source is None:
-        raise HilpError(f"--env {args.env} needs --{'map' if args.env == 'room' else 'layout'}")
-    return source
+    out = []
+    for name in domain.names():
+        try:
+            out.append(domain.domain_class(name).world_help)
+        except HilpError as err:  # a broken plug-in must not break every command's --help
+            out.append(f"{name}: cannot be loaded ({err})")
+    return out
+
+
+def env_source(args):
+    """The domain class of ``--env`` and the world of ``--world`` (the domain's default when not given)."""
+    from hilp.agents import domain
+
+    cls = domain.domain_class(args.env)
+    return cls, cls.default_world if args.world is None else args.world
 
 
 def load_domain(rules_path: str, signature: Optional[str], allow_scripts: bool = False) -> tuple[Signature, RuleFile]:

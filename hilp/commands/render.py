@@ -1,19 +1,17 @@
-"""``hilp render``: draw a room map or a robot-navigation layout as a PNG."""
+"""``hilp render``: draw a domain's world (a room map, a robot-navigation layout, ...) as a PNG."""
 
 from __future__ import annotations
-
-import importlib
 
 from hilp.commands._common import add_env_source, env_source
 
 NAME = "render"
 HELP = "draw a map or layout as a PNG picture"
 DESCRIPTION = """\
-Draws the environment's map (rooms, corridors, coloured locks and keys, start, target) or layout
-(arena, circles, robot) to a PNG file.
+Draws the domain's world to a PNG file: a room map (rooms, corridors, coloured locks and keys,
+start, target), a robot-navigation layout (arena, circles, robot), or whatever the domain draws.
 
 examples:
-  hilp render --env room --map train -o map.png
+  hilp render --env room --world train -o map.png
   hilp render --env robot_nav --layout train --seed 0 -o nav.png
 """
 
@@ -25,8 +23,7 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> int:
-    source = env_source(args)
-    renderer = importlib.import_module(f"hilp.envs.{args.env}.render")
-    renderer.render_png(source, args.output, seed=args.seed)
+    cls, world = env_source(args)
+    cls.render_png(world, args.output, seed=args.seed)
     print(f"wrote {args.output}")
     return 0

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from hilp.logic.errors import HilpError
+
 NAME = "train"
 HELP = "train a hierarchical agent (ilp, hdqn or sdrl) and write metrics, rules, curve and checkpoints"
 DESCRIPTION = """\
@@ -18,25 +20,27 @@ agents:
         transitions experienced so far
 
 examples:
-  hilp train --env room --map train --agent ilp --episodes 100 --out runs/ilp
-  hilp train --env room --map train --agent hdqn --episodes 300 --seed 1 --out runs/hdqn
-  hilp train --env room --map test1 --agent ilp --rules runs/ilp/rules.lp --out runs/transfer
-  hilp train --env room --map train --agent ilp --episodes 300 --out runs/ilp --resume
+  hilp train --env room --world train --agent ilp --episodes 100 --out runs/ilp
+  hilp train --env room --world train --agent hdqn --episodes 300 --seed 1 --out runs/hdqn
+  hilp train --env room --world test1 --agent ilp --rules runs/ilp/rules.lp --out runs/transfer
+  hilp train --env room --world train --agent ilp --episodes 300 --out runs/ilp --resume
+  hilp train --env robot_nav --layout train --agent hdqn --pretrain 120000 --robot-nav-ppo-lr 1e-3 --out runs/nav
+
+Every setting of the hierarchy, the agents and each domain is a flag below; a domain's settings
+(--room-..., --robot-nav-..., and those of any plug-in domain) apply when --env names it.
 """
 
 
 def add_arguments(p) -> None:
+    from hilp.agents import domain
     from hilp.agents.config import add_config_arguments
-    from hilp.agents.high_level import HighLevelConfig
     from hilp.agents.hierarchy import AgentConfig
     from hilp.agents.ilp_agent import ILPConfig
-    from hilp.agents.options import OptionConfig
-    from hilp.agents.rule_model import ModelConfig
-    from hilp.agents.subtasks import RewardConfig
+    from hilp.agents.sdrl import SDRLConfig
     from hilp.agents.train import AGENTS
+    from hilp.commands._common import add_env_source
 
-    p.add_argument("--env", choices=("room", "robot_nav"), default="room", help="environment (default room)")
-    p.add_argument("--map", "--layout", dest="map", default="train", metavar="NAME", help="map (room) or layout (robot_nav): built-in name or file (default train)")
+    add_env_source(p, default="room")
     p.add_argument("--agent", choices=AGENTS, default="ilp", help="agent (default ilp)")
     p.add_argument("--episodes", type=int, default=100, metavar="N", help="real episodes; model episodes come on top (default 100)")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (default 0)")
@@ -44,39 +48,42 @@ def add_arguments(p) -> None:
     p.add_argument("--rules", metavar="FILE", help="start the ilp agent from this rule file (transfer, or rules edited by hand)")
     p.add_argument("--resume", action="store_true", help="continue the run in DIR from its last checkpoint")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.add_argument("--pretrain", type=int, default=0, metavar="STEPS", help="robot_nav: pre-train the shared PPO option for STEPS low-level steps on random targets first; they count in env_steps (default 0)")
     add_config_arguments(p, AgentConfig, "", "hierarchy")
-    add_config_arguments(p, OptionConfig, "option", "options (DQN)")
-    add_config_arguments(p, HighLevelConfig, "high", "high level (tabular Q)")
-    add_config_arguments(p, RewardConfig, "reward", "extrinsic reward, eq. (2)")
     add_config_arguments(p, ILPConfig, "ilp", "ilp agent")
-    add_config_arguments(p, ModelConfig, "model", "rule model")
+    add_config_arguments(p, SDRLConfig, "sdrl", "sdrl agent")
+    for name in domain.names():
+        try:
+            cls = domain.domain_class(name)
+        except HilpError:  # a broken plug-in must not break --help; choosing it says why
+            continue
+        add_config_arguments(p, cls.Settings, _prefix(name), f"{name} domain (with --env {name})")
+
+
+def _prefix(name: str) -> str:
+    return name.replace("_", "-")
 
 
 def run(args) -> int:
     import sys
 
+    from hilp.agents import domain
     from hilp.agents.config import config_from_arguments
-    from hilp.agents.high_level import HighLevelConfig
     from hilp.agents.hierarchy import AgentConfig
     from hilp.agents.ilp_agent import ILPConfig
-    from hilp.agents.options import OptionConfig
-    from hilp.agents.rule_model import ModelConfig
-    from hilp.agents.subtasks import RewardConfig
+    from hilp.agents.sdrl import SDRLConfig
     from hilp.agents.train import Run, TrainConfig, make_agent
     from hilp.logic.errors import InputError
 
     if args.episodes < 1:
         raise InputError("--episodes", f"must be at least 1, got {args.episodes}")
-    cfg = TrainConfig(env=args.env, map=args.map, agent=args.agent, episodes=args.episodes, seed=args.seed, pretrain=args.pretrain)
-    agent_cfg = config_from_arguments(
-        args, AgentConfig, "",
-        option=config_from_arguments(args, OptionConfig, "option"),
-        high=config_from_arguments(args, HighLevelConfig, "high"),
-        reward=config_from_arguments(args, RewardConfig, "reward"),
-    )
-    ilp_cfg = config_from_arguments(args, ILPConfig, "ilp", model=config_from_arguments(args, ModelConfig, "model"))
-    agent = make_agent(cfg, agent_cfg, ilp_cfg, args.rules)
+    cls = domain.domain_class(args.env)
+    world = cls.default_world if args.world is None else args.world
+    cfg = TrainConfig(env=args.env, world=world, agent=args.agent, episodes=args.episodes, seed=args.seed)
+    agent_cfg = config_from_arguments(args, AgentConfig, "")
+    ilp_cfg = config_from_arguments(args, ILPConfig, "ilp")
+    sdrl_cfg = config_from_arguments(args, SDRLConfig, "sdrl")
+    settings = config_from_arguments(args, cls.Settings, _prefix(args.env))
+    agent = make_agent(cfg, agent_cfg, ilp_cfg, args.rules, settings, sdrl_cfg)
     run = Run(agent, cfg, args.out)
     run.start(args.resume)
     bar = None
@@ -95,6 +102,6 @@ def run(args) -> int:
     finally:
         if bar is not None:
             bar.close()
-    print(f"{cfg.agent} on {cfg.env}:{cfg.map}: {agent.real_episodes} real episodes, {agent.env_steps} env steps, "
+    print(f"{cfg.agent} on {cfg.env}:{cfg.world}: {agent.real_episodes} real episodes, {agent.env_steps} env steps, "
           f"success over the last {len(run.recent)} real episodes {run.success_rate:.2f}; wrote {args.out}/metrics.csv")
     return 0

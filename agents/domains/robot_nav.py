@@ -1,0 +1,160 @@
+"""The robot-navigation domain: ``hilp/RobotNav-v0`` as the rest of hilp sees it (Section 5.2, Appendix D).
+
+A world is a layout (``train``, ``test1``, ``test2`` or a layout JSON file, ``docs/robot_nav.md``).
+Subgoals are ``achieve_obj(Y)``, one per circle; the episode's goal is the set of ``visited_*``
+event atoms (every one must hold). A trial ends when the robot *visits* circle Y (enters it with Y's
+ordering constraint met), or when a side visit completes the whole task (the world stops there),
+or at T_s steps. The option is the shared goal-conditioned PPO option
+(:class:`hilp.agents.nav_options.NavOption`, η = 1 of eq. (1), Appendix D) over
+``env.goal_observation(Y)``; its settings (:class:`NavOptionConfig`) are the domain's, T_s among
+them, which is also the ``connect`` threshold the env is made with. ``pretrain`` runs
+:func:`hilp.agents.nav_options.train_goal_option` before the first episode. The high level ignores
+no event (the ``visited_*`` events are the task's ordering constraints).
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+from typing import Optional
+
+import gymnasium as gym
+import numpy as np
+
+import hilp.envs  # noqa: F401  (registers the environments)
+from hilp.envs.robot_nav import labels
+from hilp.logic.plan import offered_subgoals
+from hilp.logic.signature import Signature
+from hilp.logic.terms import Atom
+
+from ..domain import Step, TrialLog
+from ..nav_config import NavOptionConfig
+
+BUILTIN_LAYOUTS = ("train", "test1", "test2")
+
+
+class NavOracle:
+    """The route-following oracle (:class:`hilp.envs.robot_nav.oracle.Oracle`) as a :class:`Policy`."""
+
+    reads_input = False
+
+    def __init__(self, env):
+        from hilp.envs.robot_nav.oracle import Oracle
+
+        self.env = env.unwrapped
+        self.oracle = Oracle()
+        self.target = 0
+
+    def begin(self, subgoal: Atom, x) -> bool:
+        self.target = labels.target_of(subgoal, self.env.n)
+        self.oracle.start(self.env, self.target)
+        return True
+
+    def act(self, x, rng, explore: bool, epsilon):
+        return self.oracle.act(self.env, self.target)
+
+
+class RobotNavDomain:
+    """The robot-navigation environment as the hierarchy sees it (see the module docstring)."""
+
+    name = "robot_nav"
+    env_id = "hilp/RobotNav-v0"
+    Settings = NavOptionConfig
+    worlds = BUILTIN_LAYOUTS
+    default_world = "train"
+    world_help = f"robot_nav layout: a built-in name ({', '.join(BUILTIN_LAYOUTS)}) or a layout JSON file (docs/robot_nav.md)"
+    ignore = ()
+
+    def __init__(self, world: str = "train", settings: Optional[NavOptionConfig] = None):
+        self.settings = settings or NavOptionConfig()
+        self.budget = int(self.settings.budget)
+        self.env = gym.make(self.env_id, layout=world, option_budget=self.budget)
+        self.u = self.env.unwrapped
+        self.world = self.u.layout.name
+        self.signature = Signature.from_file(self.rules_dir() / "signature.lp")
+        self.record_budget = self.budget
+        self.record_subgoals = 5 * self.u.n
+        self._offered: dict = {}
+        self._target = 0
+
+    @classmethod
+    def rules_dir(cls) -> Path:
+        return Path(str(resources.files("hilp.rules").joinpath("robot_nav")))
+
+    # -- labelling -------------------------------------------------------------------------------
+    def reset(self, seed: int) -> frozenset:
+        self.env.reset(seed=seed)
+        return frozenset(self.u.symbolic_state())
+
+    def state(self) -> frozenset:
+        return frozenset(self.u.symbolic_state())
+
+    @property
+    def goal(self) -> frozenset:
+        return frozenset(self.u.goal)
+
+    @property
+    def solved(self) -> bool:
+        return self.u.solved
+
+    def subgoals(self, state: frozenset, known: frozenset = frozenset()) -> list:
+        """``achieve_obj(Y)`` of the circles named in the state (never ``start``, which no option reaches); cached."""
+        key = (state, known)
+        out = self._offered.get(key)
+        if out is None:
+            if len(self._offered) > 100000:
+                self._offered.clear()
+            subs = offered_subgoals(state, self.signature, known)
+            out = self._offered[key] = [g for g in subs if isinstance(g.args[0].value, int)]
+        return list(out)
+
+    def save(self):
+        return self.u.snapshot()
+
+    def restore(self, saved) -> None:
+        self.u.restore(saved)
+
+    # -- one trial -------------------------------------------------------------------------------
+    def begin(self, subgoal: Atom) -> None:
+        self._target = labels.target_of(subgoal, self.u.n)
+
+    def option_input(self, subgoal: Atom) -> np.ndarray:
+        return self.u.goal_observation(self._target)
+
+    def step(self, action) -> Step:
+        r, terminated, visit = self.u.advance(action)
+        success = visit == self._target
+        return Step(r, success or terminated, success)
+
+    def relabel(self, option, trial: TrialLog) -> None:
+        """No hindsight: the PPO option learns on-policy."""
+
+    # -- the low level ---------------------------------------------------------------------------
+    def oracle(self) -> NavOracle:
+        return NavOracle(self.env)
+
+    def make_option(self, config, seed: int):
+        """The shared goal-conditioned PPO option (``config``, the DQN settings, is not used)."""
+        from hilp.agents.nav_options import NavOption
+
+        return NavOption(self.env, self.settings, seed)
+
+    def pretrain(self, option, steps: int, seed: int) -> int:
+        """Pre-train the option on random reachable targets; returns the low-level steps taken."""
+        if steps <= 0:
+            return 0
+        from hilp.agents.nav_options import train_goal_option
+
+        return int(train_goal_option(option, self, steps, seed=seed)["steps"])
+
+    # -- hilp record and hilp render -------------------------------------------------------------
+    def explore(self, rng: np.random.Generator) -> Atom:
+        """A circle other than the current place, uniformly."""
+        choices = [i for i in range(1, self.u.n + 1) if i != self.u.at]
+        return labels.subgoal(int(rng.choice(choices)))
+
+    @classmethod
+    def render_png(cls, world: str, path: str, seed: int = 0) -> None:
+        from hilp.envs.robot_nav.render import render_png
+
+        render_png(world, path, seed=seed)
