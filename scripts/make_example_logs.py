@@ -1,4 +1,4 @@
-"""Writes the small example logs shipped in rules/<domain>/example.jsonl.
+"""Writes the small example logs shipped in the rules folders of hilp's domains (``example.jsonl``).
 
 Each comes from a tiny hand-made symbolic world, written here independently of the rule files, so
 that `hilp check rules/<domain>/reference.lp rules/<domain>/example.jsonl` tests the rules against
@@ -10,12 +10,10 @@ something they did not produce. Logs recorded from the environments (`hilp recor
 from __future__ import annotations
 
 import random
-from pathlib import Path
 
+from hilp.agents.domain import domain_class
 from hilp.logic.terms import atom
 from hilp.logic.transitions import Transition, write_log
-
-ROOT = Path(__file__).resolve().parent.parent / "rules"
 
 # Room: 2x3 rooms.  1 - 2 =R= 3        corridors: 1-2, 1-4, 5-6, 3-6; locks: 2-3 red, 4-5 green
 #                   |         |        keys: green in 2, red in 5, blue in 6; the target is 3
@@ -104,7 +102,10 @@ def nav_log(seed: int = 0, episodes: int = 14, steps: int = 10) -> list:
     return out
 
 
+EXAMPLES = {"room": room_log, "robot_nav": nav_log}  # domain name -> its hand-made example world
+
 if __name__ == "__main__":
-    for name, log in (("room", room_log()), ("robot_nav", nav_log())):
-        n = write_log(ROOT / name / "example.jsonl", log)
+    for name, make_log in EXAMPLES.items():
+        log = make_log()
+        n = write_log(domain_class(name).rules_dir() / "example.jsonl", log)
         print(f"{name}: {n} transitions, {sum(t.success for t in log)} successes")
