@@ -77,7 +77,6 @@ class NavOption:
         self.eta = config.eta
         self.deterministic = deterministic
         self.seed = seed
-        self.n = u.n
         scale = input_scale(u)
         self._obs_size = u.observation_space.shape[0]
         if config.per_subgoal:
@@ -101,7 +100,7 @@ class NavOption:
 
     # -- the Option protocol -------------------------------------------------------------------
     def begin(self, subgoal, x) -> bool:
-        self._current = self.agent(labels.target_of(subgoal, self.n))  # fails early for a circle without an option
+        self._current = self.agent(subgoal.args[0].value)  # the shared policy serves any circle; per subgoal, only its own
         return True
 
     def act(self, x: np.ndarray, rng=None, explore: bool = False, epsilon=None) -> np.ndarray:

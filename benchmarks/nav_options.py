@@ -34,22 +34,21 @@ import argparse
 import time
 from dataclasses import replace
 
-import gymnasium as gym
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-import hilp.envs  # noqa: F401,E402  (registers hilp/RobotNav-v0)
+from hilp.agents.domain import make  # noqa: E402
 from hilp.agents.nav_options import NavOption, NavOptionConfig, evaluate, train_goal_option  # noqa: E402
 
 
-def by_colour(option: NavOption, trained_on: tuple, env) -> NavOption:
-    """Per-subgoal options for ``env``'s layout, each circle given the policy trained on the circle
+def by_colour(option: NavOption, trained_on: tuple, domain) -> NavOption:
+    """Per-subgoal options for ``domain``'s layout, each circle given the policy trained on the circle
     of its colour in the layout ``trained_on`` (circle colours, in id order) names."""
     trained = {colour: option.agents[i + 1] for i, colour in enumerate(trained_on)}
-    out = NavOption(env, option.config, seed=option.seed)
-    for i, colour in enumerate(env.unwrapped.layout.circles):
+    out = domain.make_option(None, option.seed)
+    for i, colour in enumerate(domain.u.layout.circles):
         if colour in trained:
             out.agents[i + 1] = trained[colour]
     return out
@@ -57,16 +56,16 @@ def by_colour(option: NavOption, trained_on: tuple, env) -> NavOption:
 
 def run(mode: str, args) -> dict:
     config = replace(NavOptionConfig(), per_subgoal=(mode == "per-subgoal"))
-    env = gym.make("hilp/RobotNav-v0", layout=args.layout)
-    eval_env = gym.make("hilp/RobotNav-v0", layout=args.layout)
-    option = NavOption(env, config, seed=args.seed)
+    domain = make("robot_nav", args.layout, config)
+    eval_domain = make("robot_nav", args.layout, config)
+    option = domain.make_option(None, args.seed)
     curve = []
     clock = {"train": 0.0, "mark": time.perf_counter()}
     deadline = time.perf_counter() + 60 * args.minutes
 
     def report(steps: int, stats: dict) -> bool:
         clock["train"] += time.perf_counter() - clock["mark"]
-        ev = evaluate(option, eval_env, args.eval_episodes, seed=10_000)
+        ev = evaluate(option, eval_domain, args.eval_episodes, seed=10_000)
         row = (steps, ev["success"], ev["success_connect"], ev["trials"], ev["trials_connect"], ev["mean_steps"], steps / max(clock["train"], 1e-9), stats["reach"])
         curve.append(row)
         print(f"{mode:>11} {steps:>8} {row[1]:>8.2f} {row[2]:>10.2f} {row[3]:>4}/{row[4]:<4} {row[5]:>7.0f} {row[6]:>8.0f} {row[7]:>6.1f}", flush=True)
@@ -75,14 +74,14 @@ def run(mode: str, args) -> dict:
 
     print(f"{'mode':>11} {'steps':>8} {'success':>8} {'s|connect':>10} {'trials':>9} {'steps*':>7} {'steps/s':>8} {'reach':>6}")
     report(0, {"reach": config.near_start})
-    stats = train_goal_option(option, env, args.steps, callback=report, every=args.every, seed=args.seed)
+    stats = train_goal_option(option, domain, args.steps, callback=report, every=args.every, seed=args.seed)
     if curve[-1][0] < stats["steps"]:
         report(stats["steps"], stats)
     transfer = {}
     for layout in ("test1", "test2"):
-        test_env = gym.make("hilp/RobotNav-v0", layout=layout)
-        opt = by_colour(option, env.unwrapped.layout.circles, test_env) if config.per_subgoal else option
-        transfer[layout] = evaluate(opt, test_env, args.eval_episodes, seed=20_000)
+        test_domain = make("robot_nav", layout, config)
+        opt = by_colour(option, domain.u.layout.circles, test_domain) if config.per_subgoal else option
+        transfer[layout] = evaluate(opt, test_domain, args.eval_episodes, seed=20_000)
         print(f"{mode:>11} {layout}: success {transfer[layout]['success']:.2f}, on connect pairs {transfer[layout]['success_connect']:.2f} "
               f"({transfer[layout]['trials']}/{transfer[layout]['trials_connect']} trials)", flush=True)
     return {"curve": curve, "transfer": transfer}

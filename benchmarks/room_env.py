@@ -22,8 +22,9 @@ import gymnasium as gym
 import numpy as np
 
 import hilp.envs  # noqa: F401  (registers hilp/Room-v0)
+from hilp.agents.domain import make
+from hilp.agents.record import record
 from hilp.envs.room.env import RoomEnv
-from hilp.envs.room.record import record
 from hilp.logic.transitions import write_log
 
 
@@ -54,7 +55,7 @@ def vector(map_name: str, n_envs: int, steps: int) -> float:
 def recording(map_name: str, n: int) -> tuple:
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        written = write_log(Path(tmp) / "room.jsonl", islice(record(map_name, episodes=10**6, seed=0), n))
+        written = write_log(Path(tmp) / "room.jsonl", islice(record(make("room", map_name), episodes=10**6, seed=0), n))
         return written, time.perf_counter() - t0
 
 

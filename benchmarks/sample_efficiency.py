@@ -27,7 +27,7 @@ def train_one(agent: str, seed: int, episodes: int, room_map: str, out: str) -> 
     from hilp.agents.hierarchy import AgentConfig
     from hilp.agents.train import Run, TrainConfig, make_agent
 
-    cfg = TrainConfig(env="room", map=room_map, agent=agent, episodes=episodes, seed=seed)
+    cfg = TrainConfig(env="room", world=room_map, agent=agent, episodes=episodes, seed=seed)
     a = make_agent(cfg, AgentConfig())
     run = Run(a, cfg, out)
     start = time.perf_counter()

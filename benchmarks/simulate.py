@@ -16,7 +16,8 @@ from __future__ import annotations
 import argparse
 import time
 
-from hilp.envs.room.record import record
+from hilp.agents.domain import make
+from hilp.agents.record import record
 from hilp.logic.contract import part_facts
 from hilp.logic.resources import shipped
 from hilp.logic.rulefile import load_rules
@@ -43,7 +44,7 @@ def main() -> None:
     recorded, distinct, seen = [], [], set()
     seed = 0
     while len(distinct) < args.queries:
-        for t in record(("train", "test1", "test2")[seed % 3], episodes=5, seed=seed):
+        for t in record(make("room", ("train", "test1", "test2")[seed % 3]), episodes=5, seed=seed):
             q = Query(t.state, t.subgoal, t.next_state)
             if len(recorded) < args.queries:
                 recorded.append(q)

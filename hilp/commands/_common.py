@@ -60,7 +60,7 @@ def add_env_source(parser: argparse.ArgumentParser, *, required: bool = True, de
 
     help_env = "the domain (environment): " + ", ".join(domain.names()) + (f" (default {default})" if default else "")
     parser.add_argument("--env", required=required and default is None, default=default, metavar="NAME", help=help_env)
-    parser.add_argument("--world", "--map", "--layout", dest="world", metavar="NAME|FILE", help="the world inside the domain: " + "; ".join(_world_help()) + " (default: the domain's default world, train)")
+    parser.add_argument("--world", "--map", "--layout", dest="world", metavar="NAME|FILE", help="the world inside the domain: " + "; ".join(_world_help()) + " (default: the domain's default world)")
 
 
 def _world_help() -> list:

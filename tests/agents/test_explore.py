@@ -2,26 +2,27 @@
 else to a frontier room; the sdrl planner's quality constraint."""
 
 from hilp.agents import explore, sdrl_encoding
+from hilp.agents.domains.room import RoomDomain, RoomSettings
 from hilp.agents.hierarchy import AgentConfig
 from hilp.agents.ilp_agent import ILPAgent
-from hilp.agents.room import RoomDomain
 from hilp.logic.resources import shipped
 from hilp.logic.rulefile import load_rules, rules_from_text
 from hilp.logic.terms import atom
 
-SMALL = AgentConfig(trials=2, budget=8, t_max=6)
+SMALL = AgentConfig(trials=2, t_max=6)
+ROOM = RoomSettings(budget=8)  # a trial of the option takes at most 8 low-level steps
 NO_LOCK = "#program precondition.\nreach_room(Y) :- cur_act(X,Y), connect(X,Y).\n#program effect.\nvisited(X) :- reach_room(X).\n"
 
 
 def test_plan_leads_to_the_goal_when_the_rules_know_the_way(locked_map):
-    domain = RoomDomain(locked_map, budget=SMALL.budget)
+    domain = RoomDomain(locked_map, ROOM)
     agent = ILPAgent(domain, SMALL, rules=load_rules(shipped("room", "reference.lp"), domain.signature))
     state = domain.reset(seed=0)  # room 1, holding the red key; the red lock leads to room 2
     assert agent.plan_step(state) == (atom("reach_room", 2), "goal")
 
 
 def test_without_a_plan_the_frontier_room_is_tried_until_tries_run_out(locked_map):
-    domain = RoomDomain(locked_map, budget=SMALL.budget)
+    domain = RoomDomain(locked_map, ROOM)
     agent = ILPAgent(domain, SMALL, rules=rules_from_text(NO_LOCK, domain.signature))
     state = domain.reset(seed=0)
     agent.known = state
@@ -51,11 +52,11 @@ def test_sdrl_planner_asks_for_a_better_plan_than_the_last():
 def test_sdrl_state_round_trips_through_a_checkpoint(open_map):
     from hilp.agents.sdrl import SDRLAgent
 
-    domain = RoomDomain(open_map, budget=SMALL.budget)
+    domain = RoomDomain(open_map, ROOM)
     agent = SDRLAgent(domain, SMALL, seed=3)
     for _ in range(2):
         agent.episode(5)
-    copy = SDRLAgent(RoomDomain(open_map, budget=SMALL.budget), SMALL, seed=3)
+    copy = SDRLAgent(RoomDomain(open_map, ROOM), SMALL, seed=3)
     copy.load(agent.tensors(), agent.to_json())
     assert copy.to_json() == agent.to_json()
     assert (agent.trans or agent.fails) and agent.stats["calls"] > 0

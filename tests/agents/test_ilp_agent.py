@@ -2,19 +2,21 @@
 
 import numpy as np
 
+from hilp.agents.domains.room import RoomDomain, RoomSettings
 from hilp.agents.hierarchy import AgentConfig
 from hilp.agents.ilp_agent import ILPAgent, ILPConfig
-from hilp.agents.room import RoomDomain
+from hilp.agents.solver import attempt
 from hilp.logic.resources import shipped
 from hilp.logic.rulefile import load_rules, rules_from_text
 from hilp.logic.simulate import Simulator
 from hilp.logic.terms import atom
 
-SMALL = AgentConfig(trials=2, budget=8, t_max=6)
+SMALL = AgentConfig(trials=2, t_max=6)
+ROOM = RoomSettings(budget=8)  # a trial of the option takes at most 8 low-level steps
 
 
 def test_model_episode_queries_the_lp_rules_and_takes_no_env_step(locked_map):
-    domain = RoomDomain(locked_map, budget=SMALL.budget)
+    domain = RoomDomain(locked_map, ROOM)
     rules = load_rules(shipped("room", "reference.lp"), domain.signature)
     agent = ILPAgent(domain, SMALL, seed=0, ilp=ILPConfig(model_episodes=0), rules=rules)
     agent.episode(10)  # one real episode: the start state and the properties of room 1
@@ -52,14 +54,11 @@ def test_model_predictions_change_with_the_rule_file(locked_map):
 
 
 def test_rule_model_flags_unexplained_transitions_and_refits(locked_map):
-    domain = RoomDomain(locked_map, budget=SMALL.budget)
+    domain = RoomDomain(locked_map, ROOM)
     agent = ILPAgent(domain, SMALL, seed=0, ilp=ILPConfig(model_episodes=0))
     assert agent.model.n_rules == 0
-    from hilp.envs.room.oracle import OraclePolicy
-    from hilp.envs.room.subtask import run_subtask
-
     state = domain.reset(seed=0)
-    t = run_subtask(domain.env, 2, OraclePolicy(domain.env))
+    t = attempt(domain, atom("reach_room", 2), domain.oracle(), 1, domain.record_budget, np.random.default_rng(0)).transition
     assert t.success and t.state == state
     assert agent.model.add([t]) == 1  # the empty rule file explains no success
     assert agent.model.update(episode=1)

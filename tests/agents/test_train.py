@@ -13,7 +13,7 @@ import pytest
 from hilp.cli import main
 from hilp.agents.train import COLUMNS
 
-FAST = ["--trials", "2", "--budget", "8", "--t-max", "6", "--option-learning-starts", "16", "--no-progress"]
+FAST = ["--trials", "2", "--room-budget", "8", "--t-max", "6", "--option-learning-starts", "16", "--no-progress"]
 
 
 def rows(path):

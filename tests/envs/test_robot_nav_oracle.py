@@ -11,10 +11,12 @@ import json
 import numpy as np
 import pytest
 
+from hilp.agents.domain import make
+from hilp.agents.solver import attempt
 from hilp.cli import main
+from hilp.envs.robot_nav import labels
 from hilp.envs.robot_nav.env import RobotNavEnv
 from hilp.envs.robot_nav.oracle import Oracle
-from hilp.envs.robot_nav.subtask import Subtasks
 
 BUDGET = 300
 
@@ -40,9 +42,10 @@ def entry_step(env, oracle, target: int, budget: int):
     return arrived, side
 
 
-def check_episode(env, rng) -> tuple:
+def check_episode(domain, rng) -> tuple:
     """Check every (place, target) pair along one episode walked by the oracle; counts (true, false)."""
-    oracle, tasks = Oracle(), Subtasks(env, trials=1)
+    env = domain.u
+    oracle, policy = Oracle(), domain.oracle()
     connected = env.connected()
     seen = [0, 0]
     for _ in range(env.n):
@@ -59,21 +62,22 @@ def check_episode(env, rng) -> tuple:
         options = [y for y in range(1, env.n + 1) if y != env.at and (here, y) in connected and env.layout.counts(env.layout.circles[y - 1], env.visited_colours)]
         if not options:
             break
-        if tasks.attempt(int(rng.choice(options)), oracle).terminated:
+        if attempt(domain, labels.subgoal(int(rng.choice(options))), policy, 1, domain.budget, rng).goal_reached:
             break
     return tuple(seen)
 
 
 @pytest.mark.parametrize("name, episodes", [("train", 20), ("test1", 6), ("test2", 8)])
 def test_oracle_arrives_within_budget_exactly_where_connect_holds(name, episodes):
-    env = RobotNavEnv(name)
-    env.reset(seed=11)
+    domain = make("robot_nav", name)
+    assert domain.budget == domain.u.option_budget == BUDGET
+    domain.reset(seed=11)
     rng = np.random.default_rng(0)
     true_pairs = false_pairs = 0
     for episode in range(episodes):
         if episode:
-            env.reset()
-        t, f = check_episode(env, rng)
+            domain.u.reset()
+        t, f = check_episode(domain, rng)
         true_pairs, false_pairs = true_pairs + t, false_pairs + f
     assert true_pairs > 0 and false_pairs > 0
 
@@ -89,14 +93,15 @@ def test_connect_is_symmetric_between_circles_and_deterministic():
 
 
 def test_successful_option_changes_only_the_target_and_its_event():
-    env = RobotNavEnv("train")
-    env.reset(seed=2)
+    domain = make("robot_nav", "train")
+    domain.reset(seed=2)
+    env = domain.u
     red = env.layout.circles.index("red") + 1
     if ("start", red) not in env.connected():
         pytest.skip("red is out of reach from the start in this seeded placement")
-    out = Subtasks(env, trials=3).attempt(red, Oracle())
+    out = attempt(domain, labels.subgoal(red), domain.oracle(), 3, domain.budget, np.random.default_rng(0))
     t = out.transition
-    assert t.success and out.trials == 1 and 0 < t.steps < BUDGET
+    assert t.success and out.outcomes == (True,) and 0 < t.steps < BUDGET
     assert t.next_state - t.state == {_atom("achieve_obj", red), _atom("visited_red")}
     assert t.state - t.next_state == {_atom("achieve_obj", "start")}
 

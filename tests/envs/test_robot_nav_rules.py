@@ -8,10 +8,11 @@ import math
 import numpy as np
 import pytest
 
+from hilp.agents.domain import make
+from hilp.agents.record import record
+from hilp.agents.solver import attempt
+from hilp.envs.robot_nav import labels
 from hilp.envs.robot_nav.env import RobotNavEnv
-from hilp.envs.robot_nav.oracle import Oracle
-from hilp.envs.robot_nav.record import record
-from hilp.envs.robot_nav.subtask import Subtasks
 from hilp.logic.contract import dynamic_atoms
 from hilp.logic.resources import shipped
 from hilp.logic.rulefile import load_rules
@@ -113,19 +114,21 @@ def check_transition_like(state):
 
 
 def test_failed_attempt_restores_the_world():
-    env = RobotNavEnv("train")
-    env.reset(seed=0)
-    tasks = Subtasks(env, trials=2)
+    domain = make("robot_nav", "train")
+    domain.reset(seed=0)
+    env = domain.u
     before = (env.body.snapshot(), env.symbolic_state())
-    out = tasks.attempt(atom("achieve_obj", circle_of(env, "yellow")), Oracle())  # red not yet visited
+    subgoal = labels.subgoal(circle_of(env, "yellow"))  # red not yet visited
+    out = attempt(domain, subgoal, domain.oracle(), 2, domain.budget, np.random.default_rng(0))
+    assert domain.budget == env.option_budget == 300
     assert not out.transition.success and out.transition.next_state == out.transition.state
-    assert out.transition.steps == 2 * 300 and out.trials == 2
+    assert out.transition.steps == 2 * 300 and out.outcomes == (False, False)
     assert (env.body.snapshot(), env.symbolic_state()) == before
 
 
 def test_noise_records_successes_as_failures():
-    clean = list(record("train", episodes=4, seed=0))
-    noisy = list(record("train", episodes=4, seed=0, noise=0.5))
+    clean = list(record(make("robot_nav", "train"), episodes=4, seed=0))
+    noisy = list(record(make("robot_nav", "train"), episodes=4, seed=0, noise=0.5))
     assert sum(t.success for t in noisy) < sum(t.success for t in clean)
     assert all(t.next_state == t.state for t in noisy if not t.success)
 
@@ -133,7 +136,7 @@ def test_noise_records_successes_as_failures():
 @pytest.mark.parametrize("name, episodes", [("train", 12), ("test1", 4), ("test2", 4)])
 def test_reference_rules_agree_with_the_environment(name, episodes):
     sim = Simulator(load_rules(shipped("robot_nav", "reference.lp"), SIG), SIG)
-    log = list(record(name, episodes=episodes, seed=1))
+    log = list(record(make("robot_nav", name), episodes=episodes, seed=1))
     for t in log:
         check_transition(t, SIG, "<record>")
     assert any(t.success for t in log) and any(not t.success for t in log)
@@ -145,8 +148,8 @@ def test_reference_rules_agree_with_the_environment(name, episodes):
 
 
 def test_record_is_reproducible_and_labelled():
-    a = list(record("train", episodes=3, seed=5))
-    b = list(record("train", episodes=3, seed=5))
+    a = list(record(make("robot_nav", "train"), episodes=3, seed=5))
+    b = list(record(make("robot_nav", "train"), episodes=3, seed=5))
     assert a == b
     assert {t.env for t in a} == {"robot_nav:train"} and [t.episode for t in a] == sorted(t.episode for t in a)
     assert all(t.steps > 0 and math.isfinite(t.reward) for t in a)

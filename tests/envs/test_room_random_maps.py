@@ -6,22 +6,26 @@ the colour already held, several locks of one colour, rooms with no corridor at 
 
 from __future__ import annotations
 
+import tempfile
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
+from hilp.agents.domain import make
+from hilp.agents.record import record
+from hilp.agents.solver import attempt
 from hilp.envs.room.constants import KEY_CHARS, LOCK_CHARS
-from hilp.envs.room.env import RoomEnv
 from hilp.envs.room.maps import BUILTIN_MAPS, parse_map
-from hilp.envs.room.record import record
-from hilp.envs.room.subtask import run_subtask
 from hilp.logic.contract import dynamic_atoms
 from hilp.logic.errors import InputError
 from hilp.logic.resources import shipped
 from hilp.logic.rulefile import load_rules
 from hilp.logic.signature import Signature
 from hilp.logic.simulate import Query, Simulator
+from hilp.logic.terms import atom
 
 SIG = Signature.from_file(shipped("room", "signature.lp"))
 REFERENCE = Simulator(load_rules(shipped("room", "reference.lp"), SIG), SIG)
@@ -68,26 +72,46 @@ def disagreements(transitions) -> list:
 @given(text=map_texts(), seed=st.integers(0, 2**16))
 def test_reference_rules_agree_on_generated_maps(text, seed):
     try:
-        room_map = parse_map(text, "generated.txt", name="generated")
+        parse_map(text, "generated.txt", name="generated")
     except InputError:
         assume(False)
-    transitions = list(record(room_map, episodes=2, seed=seed, max_subgoals=40))
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "generated.txt"
+        path.write_text(text)
+        domain = make("room", str(path))
+        domain.record_subgoals = 40
+        transitions = list(record(domain, episodes=2, seed=seed))
+    assert transitions and {t.env for t in transitions} == {"room:generated"}
     assert disagreements(transitions) == []
+
+
+class RandomWalk:
+    """An immature option: a uniformly random action each step, drawn from the solver's rng."""
+
+    reads_input = False
+
+    def begin(self, subgoal, x) -> bool:
+        return True
+
+    def act(self, x, rng, explore, epsilon):
+        return int(rng.integers(4))
 
 
 @pytest.mark.parametrize("name", BUILTIN_MAPS)
 def test_a_random_low_level_policy_never_achieves_what_the_rules_forbid(name):
     """With an immature option success can fail where the rules allow it, never the other way;
     and every success has the effects the rules predict."""
-    env = RoomEnv(map=name)
-    env.reset(seed=0)
+    domain = make("room", name)
+    domain.reset(seed=0)
+    env = domain.u
     rng = np.random.default_rng(0)
+    policy = RandomWalk()
     transitions = []
     for _ in range(300):
         room = int(rng.choice(env.map.lattice_neighbours(env.room)))
-        transitions.append(run_subtask(env, room, lambda obs, goal: int(rng.integers(4)), trials=2, budget=40))
-        if env.terminated:
-            env.reset(seed=int(rng.integers(2**31)))
+        transitions.append(attempt(domain, atom("reach_room", room), policy, 2, 40, rng).transition)
+        if domain.solved:
+            domain.reset(seed=int(rng.integers(2**31)))
     assert any(t.success for t in transitions)
     bad = disagreements(transitions)
     assert all(p.success and not t.success for t, p in bad)

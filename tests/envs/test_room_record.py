@@ -7,9 +7,10 @@ import json
 import matplotlib.image
 import pytest
 
+from hilp.agents.domain import make
+from hilp.agents.record import record
 from hilp.cli import main
 from hilp.envs.room.maps import BUILTIN_MAPS
-from hilp.envs.room.record import record
 from hilp.logic.contract import dynamic_atoms
 from hilp.logic.resources import shipped
 from hilp.logic.rulefile import load_rules
@@ -28,6 +29,13 @@ def reference(signature):
     return Simulator(load_rules(shipped("room", "reference.lp"), signature), signature)
 
 
+def room(world: str, subgoals: int):
+    """The room domain on ``world`` whose explorer makes up to ``subgoals`` attempts per episode."""
+    domain = make("room", world)
+    domain.record_subgoals = subgoals
+    return domain
+
+
 def disagreements(transitions, simulator, signature) -> list:
     predictions = simulator.simulate_batch([Query(t.state, t.subgoal, t.next_state) for t in transitions])
     bad = []
@@ -39,44 +47,44 @@ def disagreements(transitions, simulator, signature) -> list:
 
 @pytest.mark.parametrize("name", BUILTIN_MAPS)
 def test_reference_rules_agree_with_the_environment(name, reference, signature):
-    transitions = list(record(name, episodes=6, seed=11))
+    transitions = list(record(make("room", name), episodes=6, seed=11))
     assert disagreements(transitions, reference, signature) == []
 
 
 def test_reference_rules_agree_on_many_episodes_with_several_trials(reference, signature):
-    transitions = list(record("test2", episodes=8, seed=5, trials=3, max_subgoals=200))
+    transitions = list(record(room("test2", subgoals=200), episodes=8, seed=5, trials=3))
     assert any(t.success and t.subgoal.args[0].value == 15 for t in transitions)  # the target was reached
     assert disagreements(transitions, reference, signature) == []
 
 
 def test_noisy_failures_contradict_the_reference_rules(reference, signature):
-    transitions = list(record("train", episodes=3, seed=0, noise=0.5))
+    transitions = list(record(make("room", "train"), episodes=3, seed=0, noise=0.5))
     bad = disagreements(transitions, reference, signature)
     assert bad and all(not t.success and p.success for t, p in bad)
 
 
 def test_log_holds_successes_and_failures_with_its_fields():
-    transitions = list(record("train", episodes=3, seed=0))
+    transitions = list(record(make("room", "train"), episodes=3, seed=0))
     assert {t.success for t in transitions} == {True, False}
     assert {t.episode for t in transitions} == {0, 1, 2}
     assert all(t.env == "room:train" and isinstance(t.steps, int) and isinstance(t.reward, int) for t in transitions)
 
 
 def test_record_is_deterministic_per_seed():
-    a = [t.to_json() for t in record("test1", episodes=3, seed=4)]
-    b = [t.to_json() for t in record("test1", episodes=3, seed=4)]
-    c = [t.to_json() for t in record("test1", episodes=3, seed=5)]
+    a = [t.to_json() for t in record(make("room", "test1"), episodes=3, seed=4)]
+    b = [t.to_json() for t in record(make("room", "test1"), episodes=3, seed=4)]
+    c = [t.to_json() for t in record(make("room", "test1"), episodes=3, seed=5)]
     assert a == b and a != c
 
 
 def test_on_episode_is_called_after_each_episode():
     calls = []
-    list(record("train", episodes=4, seed=0, on_episode=lambda: calls.append(1)))
+    list(record(make("room", "train"), episodes=4, seed=0, on_episode=lambda: calls.append(1)))
     assert len(calls) == 4
 
 
 def test_episode_ends_on_reaching_the_target():
-    for t in record("train", episodes=20, seed=0, max_subgoals=200):
+    for t in record(room("train", subgoals=200), episodes=20, seed=0):
         if t.success and t.subgoal.args[0].value == 16:
             assert t.reward > 0
             break
