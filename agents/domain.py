@@ -120,6 +120,9 @@ class Domain(Protocol):
     @classmethod
     def rules_dir(cls) -> Path: ...  # the domain's rules folder: signature.lp, reference.lp, example.jsonl
 
+    @classmethod
+    def env_kwargs(cls, world: str, settings: Any) -> dict: ...  # ``gym.make(env_id, **env_kwargs(world, settings))`` makes its env
+
     # -- labelling ---------------------------------------------------------------------------------
     def reset(self, seed: int) -> frozenset: ...  # reset the env (seeded) and return L(s)
 

@@ -68,7 +68,7 @@ class RobotNavDomain:
     def __init__(self, world: str = "train", settings: Optional[NavOptionConfig] = None):
         self.settings = settings or NavOptionConfig()
         self.budget = int(self.settings.budget)
-        self.env = gym.make(self.env_id, layout=world, option_budget=self.budget)
+        self.env = gym.make(self.env_id, **self.env_kwargs(world, self.settings))
         self.u = self.env.unwrapped
         self.world = self.u.layout.name
         self.signature = Signature.from_file(self.rules_dir() / "signature.lp")
@@ -80,6 +80,11 @@ class RobotNavDomain:
     @classmethod
     def rules_dir(cls) -> Path:
         return Path(str(resources.files("hilp.rules").joinpath("robot_nav")))
+
+    @classmethod
+    def env_kwargs(cls, world: str, settings: Optional[NavOptionConfig] = None) -> dict:
+        """The layout, and T_s as the env's ``connect`` threshold."""
+        return {"layout": world, "option_budget": (settings or NavOptionConfig()).budget}
 
     # -- labelling -------------------------------------------------------------------------------
     def reset(self, seed: int) -> frozenset:

@@ -113,7 +113,7 @@ class RoomDomain:
 
     def __init__(self, world: str = "train", settings: Optional[RoomSettings] = None):
         self.settings = settings or RoomSettings()
-        self.env = gym.make(self.env_id, map=world)
+        self.env = gym.make(self.env_id, **self.env_kwargs(world, self.settings))
         self.u = self.env.unwrapped
         self.world = self.u.map.name
         self.signature = Signature.from_file(self.rules_dir() / "signature.lp")
@@ -130,6 +130,10 @@ class RoomDomain:
     @classmethod
     def rules_dir(cls) -> Path:
         return Path(str(resources.files("hilp.rules").joinpath("room")))
+
+    @classmethod
+    def env_kwargs(cls, world: str, settings: Optional[RoomSettings] = None) -> dict:
+        return {"map": world}
 
     # -- labelling -------------------------------------------------------------------------------
     def reset(self, seed: int) -> frozenset:

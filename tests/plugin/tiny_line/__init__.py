@@ -128,7 +128,7 @@ class LineDomain:
 
     def __init__(self, world: str = "short", settings: Optional[LineSettings] = None):
         self.settings = settings or LineSettings()
-        self.env = gym.make(self.env_id, world=world)
+        self.env = gym.make(self.env_id, **self.env_kwargs(world, self.settings))
         self.u = self.env.unwrapped
         self.world = world
         self.signature = Signature.from_file(self.rules_dir() / "signature.lp")
@@ -138,6 +138,10 @@ class LineDomain:
     @classmethod
     def rules_dir(cls) -> Path:
         return Path(str(resources.files(__package__).joinpath("rules")))
+
+    @classmethod
+    def env_kwargs(cls, world: str, settings=None) -> dict:
+        return {"world": world}
 
     def reset(self, seed: int) -> frozenset:
         self.env.reset(seed=seed)
