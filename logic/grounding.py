@@ -7,7 +7,9 @@ clingo grounding, each candidate ``i`` rewritten as
 
 so clingo returns exactly the substitutions whose body atoms are true in some world — no dense
 (atoms × constants^vars) tensors. Out come flat integer arrays over one atom vocabulary shared by
-all worlds, ready to be turned into index tensors.
+all worlds, ready to be turned into index tensors. Each world's facts are read in text order, so
+the vocabulary, the program handed to clingo and every index do not depend on set iteration order
+(Python's hash seed).
 """
 
 from __future__ import annotations
@@ -68,7 +70,7 @@ def ground_clauses(clauses: Sequence[Clause], worlds: Sequence[Iterable[Atom]], 
     facts: list[np.ndarray] = []
     chunks: list[str] = []
     for w, world in enumerate(worlds):
-        world = list(world)
+        world = sorted(world, key=str)  # not set order: that changes with the hash seed
         facts.append(np.fromiter((intern(a) for a in world), dtype=np.int64, count=len(world)))
         chunks.append(encode.tagged_facts("ex", w, world))
     chunks.append(_instance_rules(clauses, chain, heads_only))

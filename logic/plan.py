@@ -21,7 +21,7 @@ from typing import Iterable, Optional, Sequence
 from . import asp, contract, encode
 from .rulefile import RuleFile
 from .signature import CUR_ACT, DEL, Signature
-from .terms import Atom, Const
+from .terms import Atom, Const, sorted_atoms
 
 _PRE, _EFF = "pre", "eff"
 
@@ -51,8 +51,8 @@ def offered_subgoals(state: Iterable[Atom], signature: Signature, extra: Iterabl
 
 
 def _object_order(c: Const):
-    """Integers in numeric order, then names."""
-    return (0, c.value, "") if isinstance(c.value, int) else (1, 0, str(c.value))
+    """Integers in numeric order, then names; a name before the string of the same text (``a``, ``"a"``)."""
+    return (0, c.value, "", False) if isinstance(c.value, int) else (1, 0, str(c.value), c.string)
 
 
 def encoding(rules: RuleFile, signature: Signature) -> str:
@@ -78,14 +78,16 @@ def encoding(rules: RuleFile, signature: Signature) -> str:
     return "\n".join(lines) + "\n"
 
 
-def plan(rules: RuleFile, signature: Signature, state: Iterable[Atom], goal: Sequence[Atom], *, horizon: int = 10, offer: Optional[Sequence[Atom]] = None) -> Optional[Plan]:
+def plan(rules: RuleFile, signature: Signature, state: Iterable[Atom], goal: Iterable[Atom], *, horizon: int = 10, offer: Optional[Sequence[Atom]] = None) -> Optional[Plan]:
     """The shortest plan (at most ``horizon`` steps) after which every goal atom holds; None if none.
 
-    A goal atom is a subgoal atom (where the agent must end) or any other atom of the state.
+    A goal atom is a subgoal atom (where the agent must end) or any other atom of the state. The goal
+    is a conjunction, so its atoms are put in one order (:func:`sorted_atoms`): a set and a list of
+    the same atoms give the same plan. The subgoals on offer are used in the order given.
     """
     state = frozenset(state)
     current, rest = contract.split_state(state, signature)
-    goal = list(goal)
+    goal = sorted_atoms(goal)  # the program, and so the plan clingo finds first, must not follow set order
     options = list(offer) if offer is not None else offered_subgoals(state, signature, goal)
     base = [encoding(rules, signature), f"cur(0,{current}).\n", encode.facts(Atom("holds", (Const(0), a)) for a in sorted(rest, key=str))]
     base.append(encode.facts(Atom("offer", (g,)) for g in options))

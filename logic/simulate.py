@@ -3,7 +3,8 @@
 :meth:`Simulator.simulate` grounds the rule file's parts by name over one transition's facts, as a
 user would with clingo's API. :meth:`Simulator.simulate_batch` answers many queries from a single
 grounding of the same rules rewritten over tagged worlds (:func:`hilp.logic.encode.tagged`); a test
-holds the two equal.
+holds the two equal. Facts go to clingo in text order, never in set order, so the programs, and
+the order of the atoms :meth:`Simulator.part_model` returns, do not depend on the hash seed.
 """
 
 from __future__ import annotations
@@ -45,6 +46,11 @@ class Prediction:
     def wrong_subgoals(self) -> frozenset:
         """Derived subgoal atoms other than the attempted one (each makes the prediction wrong)."""
         return self.derived_subgoals - {self.subgoal}
+
+
+def _ordered(atoms: Iterable[Atom]) -> list[Atom]:
+    """Atoms in text order: set order changes with Python's hash seed, and clingo's with it."""
+    return sorted(atoms, key=str)
 
 
 def _body_predicates(clauses) -> frozenset:
@@ -90,7 +96,7 @@ class Simulator:
         return self._solve_part(part, frozenset(facts))
 
     def _solve_part(self, part: str, facts: frozenset) -> list[Atom]:
-        sources = [("base", encode.facts(facts)), ("base", self._text)]
+        sources = [("base", encode.facts(_ordered(facts))), ("base", self._text)]
         return asp.solve_atoms(sources, ["base", part], origin=self.rules.path, scripts=bool(self.rules.scripts))
 
     def simulate_batch(self, queries: Sequence[Query]) -> list[Prediction]:
@@ -118,9 +124,9 @@ class Simulator:
                 k = property_sets.get(props)
                 if k is None:
                     k = property_sets[props] = len(property_sets)
-                    chunks.append(encode.tagged_facts(_CHUNK, k, props, declare=False))
+                    chunks.append(encode.tagged_facts(_CHUNK, k, _ordered(props), declare=False))
                 chunks.append(f"{link}({i},{k}).\n")
-                chunks.append(encode.tagged_facts(tag, i, part_facts - props, declare=(tag == _PRE)))
+                chunks.append(encode.tagged_facts(tag, i, _ordered(part_facts - props), declare=(tag == _PRE)))
         symbols = asp.solve([("base", "".join(chunks))], ["base"], origin=self.rules.path, shown=True, scripts=bool(self.rules.scripts))
         pre: list[set] = [set() for _ in unique]
         eff: list[list] = [[] for _ in unique]
