@@ -55,12 +55,11 @@ def test_existing_run_needs_resume(open_map, tmp_path):
 def test_resume_after_kill_loses_no_logged_transition(locked_map, tmp_path):
     episodes = "12"
     cmd = [sys.executable, "-m", "hilp", "train", "--map", locked_map, "--agent", "ilp", "--episodes", episodes, "--seed", "1", *FAST]
-    # The learner's output depends on set iteration order, so both processes get one hash seed.
-    env = dict(os.environ, PYTHONHASHSEED="0")
+    # Each process gets its own hash seed: the files must not depend on it.
     whole = tmp_path / "whole"
-    subprocess.run(cmd + ["--out", str(whole)], check=True, capture_output=True, env=env)
+    subprocess.run(cmd + ["--out", str(whole)], check=True, capture_output=True, env=dict(os.environ, PYTHONHASHSEED="1"))
     cut = tmp_path / "cut"
-    proc = subprocess.Popen(cmd + ["--out", str(cut)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    proc = subprocess.Popen(cmd + ["--out", str(cut)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=dict(os.environ, PYTHONHASHSEED="2"))
     deadline = time.time() + 60
     while time.time() < deadline:
         ck = cut / "checkpoint.json"
@@ -72,7 +71,7 @@ def test_resume_after_kill_loses_no_logged_transition(locked_map, tmp_path):
     done = json.loads((cut / "checkpoint.json").read_text())["agent"]["real_episodes"]
     if done >= int(episodes):
         pytest.skip("the run finished before it could be killed")
-    subprocess.run(cmd + ["--out", str(cut), "--resume"], check=True, capture_output=True, env=env)
+    subprocess.run(cmd + ["--out", str(cut), "--resume"], check=True, capture_output=True, env=dict(os.environ, PYTHONHASHSEED="3"))
     assert rows(cut / "metrics.csv") == rows(whole / "metrics.csv")
     assert (cut / "transitions.jsonl").read_text() == (whole / "transitions.jsonl").read_text()
     assert (cut / "rules.lp").read_text() == (whole / "rules.lp").read_text()
@@ -104,3 +103,16 @@ def test_train_runs_on_robot_nav(agent, tmp_path):
     real = [r for r in rows(out / "metrics.csv") if r["model_episode"] == "0"]
     assert len(real) == 1 and int(real[0]["env_steps"]) > 0
     assert len((out / "transitions.jsonl").read_text().splitlines()) == int(real[0]["high_steps"])
+
+
+@pytest.mark.parametrize("agent", ["ilp", "sdrl"])
+def test_same_seed_same_files_whatever_the_hash_seed(agent, locked_map, tmp_path):
+    cmd = [sys.executable, "-m", "hilp", "train", "--map", locked_map, "--agent", agent, "--episodes", "6", "--seed", "2", *FAST]
+    runs = {}
+    for hash_seed in ("5", "6"):
+        out = tmp_path / hash_seed
+        subprocess.run(cmd + ["--out", str(out)], check=True, capture_output=True, env=dict(os.environ, PYTHONHASHSEED=hash_seed))
+        runs[hash_seed] = (rows(out / "metrics.csv"), (out / "transitions.jsonl").read_text(),
+                           (out / "rules.lp").read_text() if agent == "ilp" else None)
+    assert runs["5"] == runs["6"]
+    assert runs["5"][1]
