@@ -120,6 +120,8 @@ class Run:
     def _load(self, ck: Path) -> None:
         state = json.loads(ck.read_text(encoding="utf-8"))
         saved = state["config"]
+        if "world" not in saved:  # checkpoints written before --world named it "map"
+            saved["world"] = saved.get("map")
         for key in ("env", "world", "agent", "seed"):
             if saved[key] != getattr(self.cfg, key):
                 raise HilpError(f"{ck}: the run was started with --{key} {saved[key]}, not {getattr(self.cfg, key)}")

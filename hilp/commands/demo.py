@@ -48,7 +48,7 @@ def run(args) -> int:
     log = out / "room_train.jsonl"
     learned = out / "room_learned.lp"
     signature = str(shipped("room", "signature.lp"))
-    _run(["record", "--env", "room", "--map", "train", "--episodes", "30", "--seed", str(args.seed), "-o", str(log)])
+    _run(["record", "--env", "room", "--world", "train", "--episodes", "30", "--seed", str(args.seed), "-o", str(log)])
     _run(["check", str(shipped("room", "reference.lp")), str(log)])
     _run(["induce", str(log), "--signature", signature, "-o", str(learned), "--seed", str(args.seed)])
     print(f"$ cat {learned}")
@@ -60,7 +60,7 @@ def run(args) -> int:
     ])
     if args.train_episodes > 0:
         run_dir = out / "train_ilp"
-        _run(["train", "--env", "room", "--map", "train", "--agent", "ilp", "--episodes", str(args.train_episodes),
+        _run(["train", "--env", "room", "--world", "train", "--agent", "ilp", "--episodes", str(args.train_episodes),
               "--seed", str(args.seed), "--out", str(run_dir), "--no-progress"])
         print(f"$ cat {run_dir / 'rules.lp'}")
         print((run_dir / "rules.lp").read_text())
