@@ -82,11 +82,10 @@ def path_to(nodes: dict, k: str) -> list:
     return steps[::-1]
 
 
-def frontier_objects(known: frozenset, entered: dict, signature: Signature, visits: int = 1) -> set:
-    """Subgoals over objects named by a known property, reached fewer than ``visits`` times."""
-    from hilp.logic.plan import offered_subgoals
-
-    return {g for g in offered_subgoals(frozenset(), signature, observed_properties(known, signature)) if entered.get(str(g), 0) < visits}
+def frontier_objects(known: frozenset, entered: dict, signature: Signature, offer: Callable, visits: int = 1) -> set:
+    """Subgoals the domain offers over objects named by a known property (``offer(state, known)``,
+    the domain's :meth:`~hilp.agents.domain.Domain.subgoals`), reached fewer than ``visits`` times."""
+    return {g for g in offer(frozenset(), observed_properties(known, signature)) if entered.get(str(g), 0) < visits}
 
 
 def related(known: frozenset, a: Atom, b: Atom) -> bool:
@@ -96,7 +95,7 @@ def related(known: frozenset, a: Atom, b: Atom) -> bool:
     return any(xa & set(p.args) and xb & set(p.args) for p in known)
 
 
-def direct(start: frozenset, goal, nodes: dict, known: frozenset, entered: dict, tries: dict, signature: Signature, max_tries: int = 6, visits: int = 1, target: Optional[tuple] = None) -> tuple:
+def direct(start: frozenset, goal: frozenset, nodes: dict, known: frozenset, entered: dict, tries: dict, signature: Signature, offer: Callable, max_tries: int = 6, visits: int = 1, target: Optional[tuple] = None) -> tuple:
     """(next subgoal, why, frontier target) — toward the goal, toward the frontier, or (None, "none", None).
 
     ``target`` is the frontier pair (state key, subgoal) chosen earlier in the episode: it is kept
@@ -111,7 +110,7 @@ def direct(start: frozenset, goal, nodes: dict, known: frozenset, entered: dict,
         k, f = target
         steps = path_to(nodes, k)
         return (steps[0] if steps else f), "frontier", (None if not steps else target)
-    frontier = frontier_objects(known, entered, signature, visits)
+    frontier = frontier_objects(known, entered, signature, offer, visits)
     if not frontier:
         return None, "none", None
     props = observed_properties(known, signature)

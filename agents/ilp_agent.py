@@ -89,7 +89,7 @@ class ILPAgent(Hierarchy):
         d = self.domain
         start = state | self.known
         nodes = explore.search(start, self.model.predict_many, d.subgoals, self.q.key, frozenset(d.ignore), frozenset(k for k, n in self.failed.items() if n >= self.ilp.replan_after))
-        step, why, self.target = explore.direct(start, d.goal, nodes, self.known, self.entered, self.tries, d.signature, self.ilp.frontier_tries, self.ilp.frontier_visits, self.target)
+        step, why, self.target = explore.direct(start, d.goal, nodes, self.known, self.entered, self.tries, d.signature, d.subgoals, self.ilp.frontier_tries, self.ilp.frontier_visits, self.target)
         return step, why
 
     def real_episode(self, episodes: int) -> EpisodeResult:

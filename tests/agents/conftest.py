@@ -33,3 +33,22 @@ def open_map(tmp_path):
     path = tmp_path / "open.txt"
     path.write_text(OPEN)
     return str(path)
+
+SMALL_LAYOUT = """\
+{
+  "name": "small",
+  "arena": [5.0, 5.0],
+  "circles": ["red", "yellow", "grey"],
+  "after": {"yellow": ["red"]},
+  "circle_radius": 0.3,
+  "min_spacing": 1.5
+}
+"""
+
+
+@pytest.fixture
+def small_layout(tmp_path):
+    """Three circles in a 5 m arena, yellow only after red: robot-navigation episodes of seconds."""
+    path = tmp_path / "small.json"
+    path.write_text(SMALL_LAYOUT)
+    return str(path)

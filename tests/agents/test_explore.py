@@ -35,8 +35,8 @@ def test_without_a_plan_the_frontier_room_is_tried_until_tries_run_out(locked_ma
 def test_frontier_rooms_are_those_named_by_a_property_and_rarely_entered(locked_map):
     domain = RoomDomain(locked_map)
     state = domain.reset(seed=0)
-    assert explore.frontier_objects(state, {"reach_room(1)": 5}, domain.signature, visits=3) == {atom("reach_room", 2)}
-    assert explore.frontier_objects(state, {"reach_room(1)": 5, "reach_room(2)": 3}, domain.signature, visits=3) == set()
+    assert explore.frontier_objects(state, {"reach_room(1)": 5}, domain.signature, domain.subgoals, visits=3) == {atom("reach_room", 2)}
+    assert explore.frontier_objects(state, {"reach_room(1)": 5, "reach_room(2)": 3}, domain.signature, domain.subgoals, visits=3) == set()
 
 
 def test_sdrl_planner_asks_for_a_better_plan_than_the_last():
