@@ -48,13 +48,23 @@ def build_parser(only: Optional[str] = None) -> argparse.ArgumentParser:
         p = sub.add_parser(name, help=module.HELP, description=module.DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
         if only is None or name == only:
             module.add_arguments(p)
+            p.add_argument("--limit", action="append", default=[], metavar="NAME=N", help=_LIMIT_HELP)
         p.set_defaults(_run=module.run)
     return parser
 
 
+_LIMIT_HELP = "raise (or lower) a bound on what the inputs may ask for; repeatable; see docs/untrusted-input.md"
+# Commands that ground programs over user input in this process: they run under the memory bound.
+GROUNDING = ("check", "simulate", "plan", "explain")
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Run one command; ``argv`` None means this process is ``hilp`` itself (then the memory bound
+    applies: it is process-wide and cannot be lifted again, so in-process callers go without)."""
+    from hilp.logic import limits
     from hilp.logic.errors import HilpError
 
+    own_process = argv is None
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser(next((a for a in argv if not a.startswith("-")), None))
     args = parser.parse_args(argv)
@@ -62,11 +72,44 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         parser.print_help()
         return 2
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    before = limits.current()
     try:
+        limits.configure(limits.from_flags(args.limit))
+        if own_process and args.command in GROUNDING:
+            _bound_memory(limits.current().memory_mb)
         return int(args._run(args) or 0)
     except HilpError as err:
-        print(f"hilp {args.command}: error: {err}", file=sys.stderr)
+        print(f"hilp {args.command}: error: {_one_line(str(err))}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        bound = limits.current().memory_mb
+        print(f"hilp {args.command}: error: out of memory (the limit memory_mb={bound}; raise it with --limit memory_mb=N)", file=sys.stderr)
+        return 2
+    except RecursionError:
+        print(f"hilp {args.command}: error: the input is nested too deeply to read", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"hilp {args.command}: interrupted", file=sys.stderr)
         return 130
+    finally:
+        limits.configure(before)
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split()) if "\n" in text else text
+
+
+def _bound_memory(megabytes: int) -> None:
+    """Cap this process's address space, so that a grounding too large ends in MemoryError."""
+    if megabytes <= 0:
+        return
+    try:
+        import resource
+    except ImportError:  # not on this platform
+        return
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    want = megabytes * 2**20
+    if hard != resource.RLIM_INFINITY:
+        want = min(want, hard)
+    if soft == resource.RLIM_INFINITY or soft > want:
+        resource.setrlimit(resource.RLIMIT_AS, (want, hard))

@@ -38,3 +38,11 @@ class InputError(HilpError):
 
 class UnsafeInputError(InputError):
     """A rule file asks clingo to run code (``#script``) or read files (``#include``)."""
+
+
+class LimitError(InputError):
+    """An input asks for more than a bound of :mod:`hilp.logic.limits` allows; the message names the bound."""
+
+
+class OutputError(HilpError):
+    """An output path cannot be written safely (it is an input, a link, a folder, not writable...)."""

@@ -8,6 +8,9 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterator, TextIO, Union
 
+from . import limits
+from .errors import InputError, Where
+
 
 @contextmanager
 def atomic_open(path: Union[str, Path], mode: str = "w") -> Iterator[TextIO]:
@@ -32,3 +35,28 @@ def atomic_write_text(path: Union[str, Path], text: str) -> None:
     """Write ``text`` to ``path`` atomically."""
     with atomic_open(path) as handle:
         handle.write(text)
+
+
+def decode(data: bytes, path: str, first_line: int = 1) -> str:
+    """``data`` as UTF-8; invalid bytes are an error naming path:line:column."""
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        before = data[: err.start]
+        line = first_line + before.count(b"\n")
+        column = err.start - (before.rfind(b"\n") + 1) + 1
+        raise InputError(Where(path, line, column), f"not UTF-8 text (byte 0x{data[err.start]:02x})") from None
+
+
+def read_text(path: Union[str, Path], what: str) -> str:
+    """A whole text input (rule file, signature, facts, map, layout), at most ``text_bytes`` long."""
+    path = Path(path)
+    cap = limits.current().text_bytes
+    try:
+        with path.open("rb") as handle:
+            data = handle.read(cap + 1)
+    except OSError as err:
+        raise InputError(str(path), f"cannot read {what}: {err.strerror}") from None
+    if len(data) > cap:
+        limits.check("text_bytes", len(data), str(path), f"the size of this {what} in bytes (at least)")
+    return decode(data, str(path))

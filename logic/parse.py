@@ -9,6 +9,7 @@ file; ``#script`` is refused unless the caller allows scripts.
 
 from __future__ import annotations
 
+import functools
 import re
 from dataclasses import dataclass, field
 from typing import Optional
@@ -16,6 +17,7 @@ from typing import Optional
 import clingo
 import clingo.ast as ast
 
+from . import limits
 from .errors import InputError, UnsafeInputError, Where
 from .terms import Atom, Clause, Comparison, Const, Literal, Term, Var, as_atom
 
@@ -44,51 +46,140 @@ def _where(path: str, loc) -> Where:
     return Where(path, loc.begin.line, loc.begin.column)
 
 
-def find_directive(text: str, directive: str) -> Optional[tuple[int, int]]:
-    """(line, column) of ``directive`` (e.g. ``#include``) outside comments and strings, or None."""
-    line, col, i, n = 1, 1, 0, len(text)
+# clingo's lexical rules (libgringo's nongroundlexer): the scanner below follows them so that
+# what it sees as code, comment or string is what clingo's lexer sees.
+_BLOCK = re.compile(r"\*%|%\*|%")  # inside %* ... *%: close, open a nested one, or a line comment
+_STRING = re.compile(r'"(?:[^\\"\n]|\\"|\\\\|\\n)*"')
+_KEYWORD = re.compile(r"#[A-Za-z0-9_]*")
+_NAME = re.compile(r"[_']*[A-Za-z]['A-Za-z0-9_]*")
+_NUMBER = re.compile(r"0x[0-9A-Fa-f]+|0o[1-7]+|0b[01]+|0|[1-9][0-9]*")
+_PLAIN = re.compile(r"[a-z][A-Za-z0-9_]*(?:\([a-z0-9_, -]*\))?\Z")  # a log atom needing no scan
+
+
+def _place(text: str, i: int, path: str) -> Where:
+    line = text.count("\n", 0, i) + 1
+    return Where(path, line, i - (text.rfind("\n", 0, i) + 1) + 1)
+
+
+def _end_of_line(text: str, i: int) -> int:
+    end = text.find("\n", i)
+    return len(text) if end < 0 else end
+
+
+def _skip_block_comment(text: str, i: int) -> int:
+    """The index just after the ``%* ... *%`` comment opening at ``i``; clingo nests them."""
+    depth, j = 1, i + 2
+    while depth:
+        m = _BLOCK.search(text, j)
+        if m is None:
+            return len(text)  # unterminated: clingo reports it at the end of the input
+        token = m.group()
+        if token == "*%":
+            depth -= 1
+            j = m.end()
+        elif token == "%*":
+            depth += 1
+            j = m.end()
+        else:
+            j = _end_of_line(text, m.end())
+    return j
+
+
+def scan(text: str, path: str, *, allow_scripts: bool = False) -> None:
+    """Refuse, before clingo sees ``text``, what it must not see: ``#include`` and ``#script``
+    (unless allowed), NUL bytes, a byte-order mark, non-ASCII outside comments and strings,
+    numbers outside clingo's 32-bit range and nesting deeper than the ``depth`` limit.
+
+    The scanner reads comments (``%`` to the end of the line, ``#!`` likewise, ``%* *%`` nested),
+    strings and names by clingo's own lexical rules; errors name path:line:column.
+    """
+    bad = text.find("\0")
+    if bad >= 0:
+        raise InputError(_place(text, bad, path), "a NUL byte (this is not a text file)")
+    if text.startswith("\ufeff"):
+        raise InputError(Where(path, 1, 1), "a byte-order mark (U+FEFF): save the file as UTF-8 without one")
+    max_depth = limits.current().depth
+    depth, i, n = 0, 0, len(text)
     while i < n:
         ch = text[i]
-        if text.startswith("%*", i):
-            end = text.find("*%", i + 2)
-            end = n if end < 0 else end + 2
-            chunk = text[i:end]
-            line += chunk.count("\n")
-            col = (len(chunk) - chunk.rfind("\n")) if "\n" in chunk else col + len(chunk)
-            i = end
-            continue
         if ch == "%":
-            end = text.find("\n", i)
-            i = n if end < 0 else end
-            continue
-        if ch == '"':
-            j = i + 1
-            while j < n and text[j] != '"':
-                j += 2 if text[j] == "\\" else 1
-            col += j + 1 - i
-            i = j + 1
-            continue
-        if text.startswith(directive, i):
-            return line, col
-        if ch == "\n":
-            line, col = line + 1, 1
+            i = _skip_block_comment(text, i) if text.startswith("%*", i) else _end_of_line(text, i)
+        elif ch == '"':
+            m = _STRING.match(text, i)
+            i = m.end() if m else i + 1  # a lone quote is a lexical error clingo reports
+        elif ch == "#":
+            if text.startswith("#!", i):
+                i = _end_of_line(text, i)
+                continue
+            word = _KEYWORD.match(text, i).group()
+            if word in ("#include", "#script") and not allow_scripts:
+                what = "it reads other files" if word == "#include" else "it would run code"
+                raise UnsafeInputError(_place(text, i, path), f"{word} is refused: {what} (pass --allow-scripts to allow it)")
+            if word == "#script":
+                end = text.find("#end", i)
+                i = n if end < 0 else end + 4
+            else:
+                i += len(word)
+        elif ch.isascii() and ch.isalpha() or ch in "_'":
+            m = _NAME.match(text, i)
+            i = m.end() if m else i + 1
+        elif "0" <= ch <= "9":
+            m = _NUMBER.match(text, i)
+            token = m.group()
+            value = int(token[2:], {"x": 16, "o": 8, "b": 2}[token[1]]) if len(token) > 1 and token[1] in "xob" else int(token)
+            if value > limits.INT_MAX:
+                raise InputError(_place(text, i, path), f"the number {token} is outside clingo's range [{limits.INT_MIN}, {limits.INT_MAX}]")
+            i = m.end()
+        elif ch in "([{":
+            depth += 1
+            if depth > max_depth:
+                limits.check("depth", depth, _place(text, i, path), "the nesting of parentheses")
+            i += 1
+        elif ch in ")]}":
+            depth = max(0, depth - 1)
+            i += 1
+        elif not ch.isascii():
+            raise InputError(_place(text, i, path), f"non-ASCII character {ch!r} outside a comment or string")
         else:
-            col += 1
-        i += 1
+            i += 1
+
+
+@functools.lru_cache(maxsize=1 << 16)
+def _scan_atom_text(text: str) -> Optional[InputError]:
+    try:
+        scan(text, "")
+    except InputError as err:
+        return err
     return None
 
 
+def check_atom_text(text: str, where: Where | str) -> None:
+    """:func:`scan` for one atom (a log atom, ``--subgoal``), cached: logs repeat their atoms."""
+    if len(text) < 200 and _PLAIN.match(text) and not re.search(r"\d{10}", text):
+        return
+    err = _scan_atom_text(text)
+    if err is not None:
+        w = where if isinstance(where, Where) else Where(where)
+        raise InputError(w, f"in atom {text[:80]!r}: {err.message}" + (f" (column {err.where.column})" if err.where.column else ""))
+
+
 def parse_statements(text: str, path: str, *, allow_scripts: bool = False) -> list[ast.AST]:
-    """clingo's parse of ``text`` as a list of statements; syntax errors name path:line:col."""
-    found = find_directive(text, "#include")
-    if found and not allow_scripts:
-        raise UnsafeInputError(Where(path, *found), "#include is refused: it reads other files (pass --allow-scripts to allow it)")
+    """clingo's parse of ``text`` as a list of statements; syntax errors name path:line:col.
+
+    :func:`scan` runs first, so clingo never opens an ``#include``d file unless scripts are
+    allowed; as a second guard, a statement whose location is not the text itself is refused.
+    """
+    scan(text, path, allow_scripts=allow_scripts)
     messages: list[str] = []
     statements: list[ast.AST] = []
     try:
         ast.parse_string(text, statements.append, logger=lambda _code, msg: messages.append(msg), message_limit=1)
     except RuntimeError:
         raise _clingo_error(messages, path) from None
+    if not allow_scripts:
+        for stm in statements:
+            if stm.location.begin.filename != "<string>":
+                raise UnsafeInputError(Where(path), f"a statement read from {stm.location.begin.filename}: #include is refused (pass --allow-scripts to allow it)")
     return statements
 
 

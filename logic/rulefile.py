@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Iterable, Optional, Union
 
 from .errors import InputError, Where
-from .fileio import atomic_write_text
+from .fileio import atomic_write_text, read_text
 from .parse import parse_program
 from .signature import CUR_ACT, DEL, EVENT, PROPERTY, SUBGOAL, Signature
 from .terms import Atom, Clause, Literal, as_atom
@@ -42,10 +42,7 @@ class RuleFile:
 
 def load_rules(path: Union[str, Path], signature: Signature, *, allow_scripts: bool = False) -> RuleFile:
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as err:
-        raise InputError(str(path), f"cannot read rule file: {err.strerror}") from None
+    text = read_text(path, "rule file")
     return rules_from_text(text, signature, str(path), allow_scripts=allow_scripts)
 
 

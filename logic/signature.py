@@ -14,6 +14,7 @@ import clingo
 
 from . import asp
 from .errors import InputError, Where
+from .fileio import read_text
 from .parse import parse_statements, rule_to_clause
 from .terms import Atom, Const
 
@@ -89,11 +90,7 @@ class Signature:
     @classmethod
     def from_file(cls, path: Union[str, Path]) -> "Signature":
         path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except OSError as err:
-            raise InputError(str(path), f"cannot read signature: {err.strerror}") from None
-        return cls.from_text(text, str(path))
+        return cls.from_text(read_text(path, "signature"), str(path))
 
     @classmethod
     def from_text(cls, text: str, path: str = "<signature>") -> "Signature":

@@ -3,15 +3,21 @@
 from __future__ import annotations
 
 import json
+import logging
+import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Iterable, Iterator, Optional, Union
 
 from .asp import parse_atom
+from . import limits
 from .errors import InputError, Where
-from .fileio import atomic_open
+from .fileio import atomic_open, decode
+from .parse import check_atom_text
 from .signature import SUBGOAL, Signature
 from .terms import Atom, sorted_atoms
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -78,7 +84,9 @@ def transition_from_json(obj: object, signature: Signature, where: Where) -> Tra
         for text in obj[key]:
             if not isinstance(text, str):
                 raise InputError(where, f"{key!r} holds atom strings, got {text!r}")
-            out.append(parse_atom(text, where))
+            out.append(_atom(text, where))
+        if len(out) > limits.current().atoms:
+            limits.check("atoms", len(out), where, f"the number of atoms in {key!r}")
         return frozenset(out)
 
     def optional(key: str, kinds: tuple):
@@ -87,15 +95,18 @@ def transition_from_json(obj: object, signature: Signature, where: Where) -> Tra
             raise InputError(where, f"{key!r} must be {' or '.join(k.__name__ for k in kinds)}, got {value!r}")
         return value
 
+    reward = optional("reward", (int, float))
+    if reward is not None and not math.isfinite(reward):
+        raise InputError(where, f"'reward' must be a finite number, got {reward!r}")
     env = obj.get("env")
     if env is not None and not isinstance(env, str):
         raise InputError(where, f"'env' must be a string, got {env!r}")
     t = Transition(
         atoms("state"),
-        parse_atom(obj["subgoal"], where),
+        _atom(obj["subgoal"], where),
         atoms("next_state"),
         obj["success"],
-        optional("reward", (int, float)),
+        reward,
         optional("steps", (int,)),
         optional("episode", (int,)),
         env,
@@ -104,23 +115,67 @@ def transition_from_json(obj: object, signature: Signature, where: Where) -> Tra
     return t
 
 
+def _atom(text: str, where: Where) -> Atom:
+    """A log atom: scanned as clingo text first (range, nesting, characters), then parsed."""
+    check_atom_text(text, where)
+    try:
+        return parse_atom(text, where)
+    except ValueError:  # a symbol no atom argument may be: #sup, #inf, -f(x)
+        raise InputError(where, f"not an atom of a state: {text[:80]!r} (#sup, #inf and classical negation are not)") from None
+
+
 def iter_log(path: Union[str, Path], signature: Signature) -> Iterator[Transition]:
     """Transitions of a JSONL log, checked against the signature; errors name path:line."""
     path = Path(path)
+    cap = limits.current().line_bytes
     try:
-        handle = path.open(encoding="utf-8")
+        handle = path.open("rb")
     except OSError as err:
         raise InputError(str(path), f"cannot read log: {err.strerror}") from None
     with handle:
-        for number, line in enumerate(handle, 1):
+        number = 0
+        while True:
+            try:
+                raw = handle.readline(cap + 1)
+            except OSError as err:
+                raise InputError(str(path), f"cannot read log: {err.strerror}") from None
+            if not raw:
+                return
+            number += 1
+            if len(raw) > cap and not raw.endswith(b"\n"):
+                limits.check("line_bytes", len(raw), Where(str(path), number), "the length of this line in bytes (at least)")
+            line = decode(raw, str(path), number)
             if not line.strip():
                 continue
             where = Where(str(path), number)
+            if "\0" in line:
+                raise InputError(Where(str(path), number, line.index("\0") + 1), "a NUL byte (this is not a text file)")
             try:
-                obj = json.loads(line)
+                obj = json.loads(line, object_pairs_hook=_unique_keys(where), parse_constant=_no_constant(where))
             except json.JSONDecodeError as err:
                 raise InputError(Where(str(path), number, err.colno), f"not valid JSON: {err.msg}") from None
+            except RecursionError:
+                raise InputError(where, "not valid JSON: nested too deeply") from None
             yield replace(transition_from_json(obj, signature, where), line=number)
+
+
+def _unique_keys(where: Where):
+    def hook(pairs: list) -> dict:
+        out: dict = {}
+        for key, value in pairs:
+            if key in out:
+                raise InputError(where, f"key {key!r} appears twice in one object")
+            out[key] = value
+        return out
+
+    return hook
+
+
+def _no_constant(where: Where):
+    def hook(name: str):
+        raise InputError(where, f"{name} is not a number a log may hold (rewards are finite)")
+
+    return hook
 
 
 def read_log(path: Union[str, Path], signature: Signature) -> list[Transition]:
@@ -128,7 +183,23 @@ def read_log(path: Union[str, Path], signature: Signature) -> list[Transition]:
     transitions = list(iter_log(path, signature))
     if not transitions:
         raise InputError(str(path), "the log holds no transitions")
+    for count, what in inconsistencies(transitions):
+        log.warning("%s: %d %s (first on line %s)", path, len(count), what, count[0])
     return transitions
+
+
+def inconsistencies(transitions: Iterable[Transition]) -> list[tuple[list, str]]:
+    """(line numbers, what) for transitions the contract would not produce but a user may mean:
+    a failure whose next state differs from its state, a success whose next state does not."""
+    changed, unchanged = [], []
+    for t in transitions:
+        if not t.success and t.next_state != t.state:
+            changed.append(t.line)
+        elif t.success and t.next_state == t.state:
+            unchanged.append(t.line)
+    found = [(changed, "failed transition(s) whose next state differs from the state (the contract predicts S' = S)"),
+             (unchanged, "successful transition(s) whose next state equals the state")]
+    return [(lines, what) for lines, what in found if lines]
 
 
 def write_log(path: Union[str, Path], transitions: Iterable[Transition]) -> int:

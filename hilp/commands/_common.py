@@ -91,11 +91,10 @@ def load_domain(rules_path: str, signature: Optional[str], allow_scripts: bool =
 def read_facts(spec: str, what: str = "--state"):
     """ASP facts given inline (``"connect(1,2). reach_room(1)."``) or as ``@file.lp``."""
     if spec.startswith("@"):
+        from hilp.logic.fileio import read_text
+
         path = Path(spec[1:])
-        try:
-            text, origin = path.read_text(encoding="utf-8"), str(path)
-        except OSError as err:
-            raise InputError(str(path), f"cannot read facts: {err.strerror}") from None
+        text, origin = read_text(path, "facts file"), str(path)
     else:
         text, origin = spec, what
     parsed = parse_program(text, origin)
