@@ -6,20 +6,22 @@ import os
 import tempfile
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator, TextIO, Union
+from typing import Iterable, Iterator, TextIO, Union
 
 from . import limits
-from .errors import InputError, Where
+from .errors import InputError, OutputError, Where
 
 
 @contextmanager
 def atomic_open(path: Union[str, Path], mode: str = "w") -> Iterator[TextIO]:
     """Open a temporary file beside ``path``; rename it into place only if the block succeeds."""
     path = Path(path)
+    _refuse_special(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     binary = "b" in mode
     try:
+        os.fchmod(fd, 0o666 & ~_umask())  # mkstemp makes 0600; a file hilp writes gets the usual mode
         with os.fdopen(fd, mode, **({} if binary else {"encoding": "utf-8", "newline": "\n"})) as handle:
             yield handle
         os.replace(tmp, path)
@@ -29,6 +31,75 @@ def atomic_open(path: Union[str, Path], mode: str = "w") -> Iterator[TextIO]:
         except FileNotFoundError:
             pass
         raise
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _refuse_special(path: Path) -> None:
+    """A link or a file that is not regular (a folder, a FIFO, a device) is never replaced."""
+    if path.is_symlink():
+        raise OutputError(f"{path}: is a symbolic link; hilp does not write through links (name the file itself)")
+    if path.exists() and not path.is_file():
+        kind = "a folder" if path.is_dir() else "not a regular file"
+        raise OutputError(f"{path}: is {kind}; hilp writes only regular files")
+
+
+def check_output(path: Union[str, Path], inputs: Iterable[Union[str, Path, None]] = ()) -> Path:
+    """Everything that would stop writing ``path`` later, found before the work starts: it is one
+    of the ``inputs`` (after resolving links and ``..``), a link, a folder or other non-regular
+    file, a name too long, under a file, or in a folder hilp may not write."""
+    path = Path(path)
+    if not path.name or path.name in (".", ".."):
+        raise OutputError(f"{path}: names a folder; give a file name")
+    if len(os.fsencode(path.name)) > _name_max(path.parent):
+        raise OutputError(f"{path}: the file name is {len(os.fsencode(path.name))} bytes long; the file system allows {_name_max(path.parent)}")
+    _refuse_special(path)
+    target = path.resolve()
+    for given in inputs:
+        if given is None:
+            continue
+        source = Path(given)
+        if source.resolve() == target or (path.exists() and source.exists() and os.path.samefile(source, path)):
+            raise OutputError(f"{path}: is also an input ({given}); hilp never writes over what it reads")
+    _check_folder(path.parent)
+    return path
+
+
+def check_output_folder(folder: Union[str, Path]) -> Path:
+    """A folder hilp will create or write into: not a file, not under a file, writable."""
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise OutputError(f"{folder}: is a file, not a folder")
+    _check_folder(folder)
+    return folder
+
+
+def _check_folder(folder: Path) -> None:
+    here = folder if str(folder) else Path(".")
+    while not here.exists():
+        if here.is_symlink():
+            raise OutputError(f"{here}: is a broken symbolic link")
+        if here.parent == here:
+            break
+        here = here.parent
+    if not here.is_dir():
+        raise OutputError(f"{folder}: lies under {here}, which is a file, not a folder")
+    if not os.access(here, os.W_OK | os.X_OK):
+        raise OutputError(f"{folder}: hilp may not write in {here} (read-only or no permission)")
+
+
+def _name_max(folder: Path) -> int:
+    here = folder if str(folder) else Path(".")
+    while not here.exists() and here.parent != here:
+        here = here.parent
+    try:
+        return os.pathconf(here, "PC_NAME_MAX")
+    except (OSError, ValueError, AttributeError):
+        return 255
 
 
 def atomic_write_text(path: Union[str, Path], text: str) -> None:

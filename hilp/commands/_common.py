@@ -11,6 +11,40 @@ from hilp.logic.parse import parse_program
 from hilp.logic.rulefile import RuleFile, default_signature_path, load_rules
 from hilp.logic.signature import Signature
 
+SEED_MAX = 2**32 - 1
+
+
+def seed(text: str) -> int:
+    """argparse type of ``--seed``: a whole number in [0, 2**32 - 1] (what every generator takes)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a seed is a whole number, got {text!r}") from None
+    if not 0 <= value <= SEED_MAX:
+        raise argparse.ArgumentTypeError(f"a seed lies in [0, {SEED_MAX}], got {text if len(text) < 40 else text[:37] + '...'}")
+    return value
+
+
+def at_least(low: int):
+    """argparse type: a whole number no smaller than ``low``."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"must be at least {low}, got {value}")
+        return value
+
+    return parse
+
+
+def world_inputs(world) -> list:
+    """The file a --world names, if it names one (an output must never be it)."""
+    return [world] if isinstance(world, str) and Path(world).exists() else []
+
+
 def add_signature(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--signature", metavar="SIG", help="signature file (default: signature.lp beside the rule file)")
 
@@ -37,7 +71,7 @@ def add_rule_query(parser: argparse.ArgumentParser, subgoal_help: str, *, subgoa
 def load_query(args) -> tuple:
     """(signature, rules, state, subgoal, observed) from :func:`add_rule_query`'s arguments, all checked."""
     from hilp.logic.asp import parse_atom
-    from hilp.logic.signature import SUBGOAL
+    from hilp.logic.signature import PROPERTY, SUBGOAL
     from hilp.logic.transitions import check_state
 
     sig, rules = load_domain(args.rules, args.signature, args.allow_scripts)
@@ -50,7 +84,7 @@ def load_query(args) -> tuple:
     if getattr(args, "observed", None) is not None:
         observed = read_facts(args.observed, "--observed")
         for a in observed:
-            sig.check_atom(a, "--observed")
+            sig.check_atom(a, "--observed", roles=(PROPERTY,))
     return sig, rules, state, subgoal, observed
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hilp.commands._common import add_allow_scripts, add_signature, load_domain
+from hilp.commands._common import add_allow_scripts, add_signature, at_least, load_domain
 
 NAME = "check"
 HELP = "score a rule file against a transition log"
@@ -22,7 +22,7 @@ def add_arguments(p) -> None:
     p.add_argument("log", metavar="LOG", help="transition log (.jsonl)")
     add_signature(p)
     add_allow_scripts(p)
-    p.add_argument("--show", type=int, default=5, metavar="N", help="how many wrong transitions to list (default 5)")
+    p.add_argument("--show", type=at_least(0), default=5, metavar="N", help="how many wrong transitions to list (default 5)")
 
 
 def run(args) -> int:

@@ -23,11 +23,13 @@ examples:
 
 
 def add_arguments(p) -> None:
+    from hilp.commands._common import at_least, seed
+
     p.add_argument("log", metavar="LOG", help="transition log (.jsonl)")
     p.add_argument("--signature", metavar="SIG", required=True, help="signature file of the domain (.lp)")
     p.add_argument("-o", "--output", metavar="RULES", required=True, help="rule file to write (.lp)")
-    p.add_argument("--seed", type=int, default=0, help="random seed of the search sample and the weights (default 0)")
-    p.add_argument("--rounds", type=int, default=None, metavar="N", help="refine-and-retrain rounds per target (default 3)")
+    p.add_argument("--seed", type=seed, default=0, help="random seed of the search sample and the weights (default 0)")
+    p.add_argument("--rounds", type=at_least(1), default=None, metavar="N", help="refine-and-retrain rounds per target (default 3)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
@@ -41,6 +43,9 @@ def run(args) -> int:
     from hilp.logic.signature import Signature
     from hilp.logic.transitions import read_log
 
+    from hilp.logic.fileio import check_output
+
+    check_output(args.output, [args.log, args.signature])
     start = time.perf_counter()
     sig = Signature.from_file(args.signature)
     transitions = read_log(args.log, sig)

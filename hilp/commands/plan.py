@@ -23,11 +23,12 @@ examples:
 def add_arguments(p) -> None:
     add_rule_query(p, "", subgoal=False)
     p.add_argument("--goal", required=True, metavar="ATOM", help="atom(s) that must hold at the end, as facts: 'reach_room(16).' (several: a conjunction)")
-    p.add_argument("--horizon", type=int, default=10, metavar="H", help="most steps to search (default 10)")
+    p.add_argument("--horizon", type=int, default=10, metavar="H", help="most steps to search (default 10; at most the limit horizon, 100 unless raised with --limit horizon=N)")
     p.add_argument("--quiet", action="store_true", help="print only the plan's subgoals, one per line")
 
 
 def run(args) -> int:
+    from hilp.logic import limits
     from hilp.logic.errors import HilpError
     from hilp.logic.plan import plan
     from hilp.logic.terms import sorted_atoms
@@ -38,6 +39,7 @@ def run(args) -> int:
         sig.check_atom(a, "--goal")
     if args.horizon < 0:
         raise HilpError(f"--horizon must be at least 0, got {args.horizon}")
+    limits.check("horizon", args.horizon, "--horizon", "the horizon")
     found = plan(rules, sig, state, sorted_atoms(goal), horizon=args.horizon)
     if found is None:
         print(f"no plan within {args.horizon} steps")

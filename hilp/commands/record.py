@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hilp.commands._common import add_env_source, env_source
+from hilp.commands._common import add_env_source, at_least, env_source, seed, world_inputs
 
 NAME = "record"
 HELP = "record a transition log from an environment"
@@ -20,8 +20,8 @@ examples:
 
 def add_arguments(p) -> None:
     add_env_source(p)
-    p.add_argument("--episodes", type=int, default=20, help="episodes to run (default 20)")
-    p.add_argument("--seed", type=int, default=0, help="random seed; the same seed writes the same log (default 0)")
+    p.add_argument("--episodes", type=at_least(1), default=20, help="episodes to run (default 20)")
+    p.add_argument("--seed", type=seed, default=0, help="random seed; the same seed writes the same log (default 0)")
     p.add_argument("--noise", type=float, default=0.0, help="fraction of would-be successful subtasks recorded as failures (default 0)")
     p.add_argument("-o", "--output", required=True, help="the log file to write")
 
@@ -31,9 +31,11 @@ def run(args) -> int:
 
     from hilp.agents.record import record
     from hilp.logic.errors import HilpError
+    from hilp.logic.fileio import check_output
     from hilp.logic.transitions import write_log
 
     cls, world = env_source(args)
+    check_output(args.output, world_inputs(world))
     if not 0.0 <= args.noise < 1.0:
         raise HilpError(f"--noise must lie in [0, 1), got {args.noise}")
     if args.episodes < 1:

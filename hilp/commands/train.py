@@ -76,8 +76,19 @@ def run(args) -> int:
 
     if args.episodes < 1:
         raise InputError("--episodes", f"must be at least 1, got {args.episodes}")
+    from hilp.commands._common import world_inputs
+    from hilp.logic.fileio import check_output_folder
+    from hilp.logic.errors import OutputError
+    from pathlib import Path
+
     cls = domain.domain_class(args.env)
     world = cls.default_world if args.world is None else args.world
+    out = check_output_folder(args.out)
+    for given in [args.rules, *world_inputs(world)]:
+        if given is not None and Path(given).resolve().parent == out.resolve():
+            name = Path(given).name
+            if name in ("rules.lp", "transitions.jsonl", "metrics.csv", "checkpoint.json", "curve.png") or name.startswith("checkpoint-"):
+                raise OutputError(f"{given}: is an input, and the run in {args.out} writes its {name}; choose another --out")
     cfg = TrainConfig(env=args.env, world=world, agent=args.agent, episodes=args.episodes, seed=args.seed)
     agent_cfg = config_from_arguments(args, AgentConfig, "")
     ilp_cfg = config_from_arguments(args, ILPConfig, "ilp")
