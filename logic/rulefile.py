@@ -10,11 +10,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable, Optional, Union
 
+from . import limits
 from .errors import InputError, Where
 from .fileio import atomic_write_text, read_text
 from .parse import parse_program
 from .signature import CUR_ACT, DEL, EVENT, PROPERTY, SUBGOAL, Signature
-from .terms import Atom, Clause, Literal, as_atom
+from .terms import Atom, Clause, Literal, Var, as_atom
 
 PRECONDITION, EFFECT = "precondition", "effect"
 PARTS = (PRECONDITION, EFFECT)
@@ -99,6 +100,39 @@ def check_rules(rules: RuleFile, signature: Signature) -> None:
                     raise InputError(where, f"{a} ({role}) may not appear in the body of a {part} rule")
             if not c.is_safe():
                 raise InputError(where, f"unsafe rule (a variable of the head, a 'not' or a comparison is bound by no positive literal): {c}")
+            check_bounds(c, signature, where)
+
+
+def check_bounds(c: Clause, signature: Signature, where: Where) -> None:
+    """What keeps grounding a rule finite and small: flat arguments (a function term the signature
+    does not declare could build ever larger terms), no ``_`` in the head, arguments of one variable
+    agreeing with the signature's ``type/2`` facts, and the rule-size limits."""
+    if any(v.name == "_" for v in _vars(c.head)):
+        raise InputError(where, f"the anonymous variable _ in the head is unsafe: {c.head}")
+    types: dict[str, tuple[str, Atom]] = {}
+    atoms = [c.head] + list(c.body_atoms())
+    for a in atoms:
+        args = a.args
+        if a.pred == DEL and a.arity == 1 and isinstance(a.args[0], Atom):
+            a, args = a.args[0], a.args[0].args
+        for i, t in enumerate(args):
+            if isinstance(t, Atom):
+                raise InputError(where, f"the function term {t} in {a} is not declared by the signature (function terms can make grounding infinite); arguments are variables and constants")
+            p = signature.cur_act() if a.pred == CUR_ACT else signature.get(a.pred)
+            if isinstance(t, Var) and t.name != "_" and p is not None and p.types and i < len(p.types):
+                seen = types.setdefault(t.name, (p.types[i], a))
+                if seen[0] != p.types[i]:
+                    raise InputError(where, f"{t} is a {seen[0]} in {seen[1]} but a {p.types[i]} in {a} (type/2 in {signature.path})")
+    limits.check("rule_body", len(c.body), where, "the number of body literals of this rule")
+    limits.check("rule_vars", len(c.variables()), where, "the number of variables of this rule")
+
+
+def _vars(a: Atom):
+    for t in a.args:
+        if isinstance(t, Var):
+            yield t
+        elif isinstance(t, Atom):
+            yield from _vars(t)
 
 
 def _check_declared(a: Atom, signature: Signature, where: Where) -> None:

@@ -12,7 +12,7 @@ from typing import Optional, Union
 
 import clingo
 
-from . import asp
+from . import asp, limits
 from .errors import InputError, Where
 from .fileio import read_text
 from .parse import parse_statements, rule_to_clause
@@ -134,12 +134,17 @@ def _build(symbols: list[clingo.Symbol], path: str, lines: dict[str, int]) -> Si
             name, tup = args
             if tup.type != clingo.SymbolType.Function or tup.name or any(a.type != clingo.SymbolType.Function or a.arguments for a in tup.arguments):
                 raise InputError(where(sym), f"expected type(name, (T1,...,Tn)) with type names, got {sym} (a unary tuple is (T,))")
+            if str(name) in types:
+                raise InputError(where(sym), f"a second type for {name}: {sym} (one type/2 fact per predicate)")
             types[str(name)] = tuple(a.name for a in tup.arguments)
             lines.setdefault(f"type:{name}", lines.get(str(sym), 0))
         else:
             value = args[0]
             if value.type != clingo.SymbolType.Number or value.number < 1:
                 raise InputError(where(sym), f"{sym.name} takes a positive integer, got {sym}")
+            if sym.name in settings:
+                raise InputError(where(sym), f"a second {sym.name} fact: {sym} (a signature gives it once)")
+            limits.check(sym.name, value.number, where(sym), sym.name)
             settings[sym.name] = value.number
     for name, tup in types.items():
         p = preds.get(name)
