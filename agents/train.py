@@ -25,6 +25,7 @@ from __future__ import annotations
 import csv
 import json
 import logging
+import re
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -118,15 +119,38 @@ class Run:
         self._write_rules()
 
     def _load(self, ck: Path) -> None:
-        state = json.loads(ck.read_text(encoding="utf-8"))
+        """Resume from ``checkpoint.json``: validated against :data:`CHECKPOINT_SCHEMA`, its tensor
+        file confined to the run folder; temp files a killed run left behind are removed first."""
+        for stray in self.out.glob(".*.tmp"):
+            if stray.is_file() and not stray.is_symlink():
+                stray.unlink(missing_ok=True)
+        from hilp.logic.fileio import read_text
+
+        try:
+            state = json.loads(read_text(ck, "checkpoint"))
+        except (json.JSONDecodeError, RecursionError) as err:
+            raise InputError(str(ck), f"not a checkpoint (invalid JSON: {getattr(err, 'msg', 'nested too deeply')}); start afresh in another --out") from None
+        _check_schema(state, CHECKPOINT_SCHEMA, str(ck), "")
         saved = state["config"]
         if "world" not in saved:  # checkpoints written before --world named it "map"
             saved["world"] = saved.get("map")
         for key in ("env", "world", "agent", "seed"):
-            if saved[key] != getattr(self.cfg, key):
-                raise HilpError(f"{ck}: the run was started with --{key} {saved[key]}, not {getattr(self.cfg, key)}")
-        tensors = torch.load(self.out / state["tensors"], weights_only=True)
-        self.agent.load(tensors, state["agent"])
+            if saved.get(key) != getattr(self.cfg, key):
+                raise HilpError(f"{ck}: the run was started with --{key} {saved.get(key)}, not {getattr(self.cfg, key)}")
+        name = state["tensors"]
+        if not _TENSORS.fullmatch(name):
+            raise InputError(str(ck), f"'tensors' names {name!r}; a checkpoint's tensors are a checkpoint-<n>.pt file in the run folder")
+        path = self.out / name
+        if path.is_symlink() or not path.is_file():
+            raise InputError(str(ck), f"its tensor file {path} is missing (or not a regular file)")
+        try:
+            tensors = torch.load(path, weights_only=True)
+        except Exception as err:  # torch raises many kinds on a truncated or foreign file
+            raise InputError(str(path), f"cannot load the checkpoint's tensors ({type(err).__name__}: {_first_line(err)})") from None
+        try:
+            self.agent.load(tensors, state["agent"])
+        except (KeyError, IndexError, TypeError, ValueError, AttributeError, RuntimeError) as err:
+            raise InputError(str(ck), f"the saved agent does not fit this agent ({type(err).__name__}: {_first_line(err)})") from None
         self.rows, self.transitions, self.seconds = state["rows"], state["transitions"], state["seconds"]
         self.recent = state["recent"]
         _truncate_lines(self.metrics_path, self.rows + 1)
@@ -194,6 +218,48 @@ class Run:
                 plot_curve(self.metrics_path, self.out / "curve.png", f"{self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}")
             if progress:
                 progress(self)
+
+
+# What checkpoint.json holds (keys and JSON types); the agent's own part is checked by agent.load.
+CHECKPOINT_SCHEMA = {
+    "config": {"env": str, "agent": str, "seed": int},
+    "tensors": str,
+    "rows": int,
+    "transitions": int,
+    "seconds": (int, float),
+    "recent": [int],
+    "agent": dict,
+}
+_TENSORS = re.compile(r"checkpoint-[0-9]+\.pt")
+
+
+def _check_schema(value, schema, path: str, key: str) -> None:
+    """``value`` has the keys and types of ``schema`` (a dict of schemas, ``[item schema]`` or types)."""
+    where = f"'{key}'" if key else "the checkpoint"
+    if isinstance(schema, dict):
+        if not isinstance(value, dict):
+            raise InputError(path, f"{where} must be a JSON object, got {type(value).__name__}")
+        for k, sub in schema.items():
+            if k not in value:
+                raise InputError(path, f"{where} lacks the key {k!r}; not a checkpoint of this hilp")
+            _check_schema(value[k], sub, path, f"{key}.{k}" if key else k)
+    elif isinstance(schema, list):
+        if not isinstance(value, list):
+            raise InputError(path, f"{where} must be a JSON list, got {type(value).__name__}")
+        for i, item in enumerate(value):
+            _check_schema(item, schema[0], path, f"{key}[{i}]")
+    else:
+        kinds = schema if isinstance(schema, tuple) else (schema,)
+        if not isinstance(value, kinds) or (isinstance(value, bool) and bool not in kinds):
+            names = " or ".join(k.__name__ for k in kinds)
+            raise InputError(path, f"{where} must be {names}, got {value!r:.40}")
+        if isinstance(value, (int, float)) and not isinstance(value, bool) and value < 0:
+            raise InputError(path, f"{where} must not be negative, got {value}")
+
+
+def _first_line(err: BaseException) -> str:
+    text = str(err).strip().splitlines()
+    return text[0][:120] if text else "no detail"
 
 
 def _truncate_lines(path: Path, keep: int) -> None:

@@ -94,7 +94,12 @@ def run(args) -> int:
     ilp_cfg = config_from_arguments(args, ILPConfig, "ilp")
     sdrl_cfg = config_from_arguments(args, SDRLConfig, "sdrl")
     settings = config_from_arguments(args, cls.Settings, _prefix(args.env))
-    agent = make_agent(cfg, agent_cfg, ilp_cfg, args.rules, settings, sdrl_cfg)
+    from hilp.logic.errors import UnsafeInputError
+
+    try:
+        agent = make_agent(cfg, agent_cfg, ilp_cfg, args.rules, settings, sdrl_cfg)
+    except UnsafeInputError as err:  # train has no --allow-scripts: it never runs a rule file's code
+        raise UnsafeInputError(err.where, err.message.replace("(pass --allow-scripts to allow it)", "(hilp train never loads rule files that use it)")) from None
     run = Run(agent, cfg, args.out)
     run.start(args.resume)
     bar = None
