@@ -42,6 +42,7 @@ class Step(NamedTuple):
     reward: float  # the environment's reward for the step
     ended: bool  # the option terminates here (β = 1): its subgoal holds, or the trial cannot go on
     success: bool  # the subgoal holds after the step
+    blocked: bool = False  # the trial ended where the subgoal cannot hold (a shut door reached): no retry from the saved world
 
 
 @runtime_checkable

@@ -31,6 +31,8 @@ class NavOptionConfig:
     eta: float = 1.0  # η of eq. (1): intrinsic reward on the step that visits the target (Appendix D)
     per_subgoal: bool = False  # one policy per circle on the bare observation (the paper's o_p) instead of one goal-conditioned policy
     budget: int = 300  # T_s: steps one trial may take (the connect threshold, Appendix D)
+    stall_steps: int = 0  # a trial gives up after this many steps without getting stall_gain closer to its circle (0: never)
+    stall_gain: float = 0.1  # metres a trial must gain on its best distance to the target within stall_steps
     chain: int = 4  # train_goal_option: targets driven to one after another in an episode before a reset
     curriculum: bool = True  # train_goal_option: start some trials near the target, farther as they succeed
     init_forward: float = 0.5  # initial mean of the forward action: an untrained policy drives about rather than jittering in place

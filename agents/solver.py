@@ -10,7 +10,9 @@ Every domain, every agent and ``hilp record``'s oracle runs go through these two
   otherwise — terminal when the option terminated, truncated at the budget; after a failed
   learning trial the domain's hindsight hook (:meth:`Domain.relabel`) may store it relabelled.
 - :func:`attempt` — up to K trials from one saved world (:meth:`Domain.save`), the world restored
-  before each retry; the first success is kept, and when none succeeds the world is restored, so
+  before each retry (none after a trial the domain calls blocked: it reached the subgoal's object
+  where the subgoal cannot hold, as a locked door, and a retry from the same world would meet the
+  same); the first success is kept, and when none succeeds the world is restored, so
   the transition's next state is its state (the rule-file contract's failures). ``epsilon(k, K)``
   gives the option's ε in trial k; every trial's outcome is in :attr:`Attempt.trials`. With
   ``noise`` > 0 a would-be success is recorded as a failure (world restored) with that probability,
@@ -39,6 +41,7 @@ class Trial(NamedTuple):
     steps: int
     reward: float
     epsilon: Optional[float] = None  # the option's ε the solver asked for (None: the option's own)
+    blocked: bool = False  # it ended where the domain says the subgoal cannot hold (Step.blocked)
 
 
 class Attempt(NamedTuple):
@@ -62,7 +65,7 @@ def run_trial(domain: Domain, subgoal: Atom, policy: Policy, budget: int, rng: n
     x = domain.option_input(subgoal) if reads else None
     if not policy.begin(subgoal, x):
         return Trial(False, 0, 0.0, epsilon)
-    steps, ret, success = 0, 0.0, False
+    steps, ret, success, blocked = 0, 0.0, False, False
     actions: list = []
     while steps < budget:
         a = policy.act(x, rng, learn, epsilon)
@@ -76,12 +79,12 @@ def run_trial(domain: Domain, subgoal: Atom, policy: Policy, budget: int, rng: n
             policy.observe(x, a, policy.eta if step.success else step.reward, x2, step.ended, steps == budget and not step.ended, rng)
             actions.append(a)
         if step.ended:
-            success = step.success
+            success, blocked = step.success, step.blocked
             break
         x = x2
     if learn and not success:
         domain.relabel(policy, TrialLog(subgoal, actions, success))
-    return Trial(success, steps, ret, epsilon)
+    return Trial(success, steps, ret, epsilon, blocked)
 
 
 def attempt(
@@ -109,7 +112,7 @@ def attempt(
         steps += trial.steps
         reward += trial.reward
         done.append(trial)
-        if trial.success:
+        if trial.success or trial.blocked:
             break
     success = done[-1].success
     if success and noise and rng.random() < noise:

@@ -4,7 +4,11 @@ A world is a layout (``train``, ``test1``, ``test2`` or a layout JSON file, ``do
 Subgoals are ``achieve_obj(Y)``, one per circle; the episode's goal is the set of ``visited_*``
 event atoms (every one must hold). A trial ends when the robot *visits* circle Y (enters it with Y's
 ordering constraint met), or when a side visit completes the whole task (the world stops there),
-or at T_s steps. The option is the shared goal-conditioned PPO option
+or when it enters Y while Y's ordering constraint does not hold (no visit: *blocked*, and the
+solver runs no further trial from that world — the cheap failure path, the same for every agent
+and for the oracle), or when it stalls (``stall_steps`` steps without getting ``stall_gain`` metres
+closer to Y than it has been; off by default: it cut the untrained option's lucky early successes
+and slowed its learning, ``docs/train.md``), or at T_s steps. The option is the shared goal-conditioned PPO option
 (:class:`hilp.agents.nav_options.NavOption`, η = 1 of eq. (1), Appendix D) over
 ``env.goal_observation(Y)``; its settings (:class:`NavOptionConfig`) are the domain's, T_s among
 them, which is also the ``connect`` threshold the env is made with. ``pretrain`` runs
@@ -14,6 +18,7 @@ no event (the ``visited_*`` events are the task's ordering constraints).
 
 from __future__ import annotations
 
+import math
 from importlib import resources
 from pathlib import Path
 from typing import Optional
@@ -122,6 +127,15 @@ class RobotNavDomain:
     # -- one trial -------------------------------------------------------------------------------
     def begin(self, subgoal: Atom) -> None:
         self._target = labels.target_of(subgoal, self.u.n)
+        self._best, self._since = self._distance(), 0
+
+    def _constraint_holds(self) -> bool:
+        lay = self.u.layout
+        return lay.counts(lay.circles[self._target - 1], self.u.visited_colours)
+
+    def _distance(self) -> float:
+        cx, cy = self.u.placement.centres[self._target - 1]
+        return math.hypot(cx - self.u.body.x, cy - self.u.body.y)
 
     def option_input(self, subgoal: Atom) -> np.ndarray:
         return self.u.goal_observation(self._target)
@@ -129,7 +143,14 @@ class RobotNavDomain:
     def step(self, action) -> Step:
         r, terminated, visit = self.u.advance(action)
         success = visit == self._target
-        return Step(r, success or terminated, success)
+        d = self._distance()
+        if d < self._best - self.settings.stall_gain:
+            self._best, self._since = d, 0
+        else:
+            self._since += 1
+        stalled = 0 < self.settings.stall_steps <= self._since
+        blocked = not success and self.u.inside(self._target) and not self._constraint_holds()
+        return Step(r, success or terminated or stalled or blocked, success, blocked)
 
     def relabel(self, option, trial: TrialLog) -> None:
         """No hindsight: the PPO option learns on-policy."""

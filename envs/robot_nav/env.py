@@ -193,6 +193,10 @@ hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as ato
     def visited_colours(self) -> frozenset:
         return self._visited
 
+    def inside(self, circle: int) -> bool:
+        """Whether the robot's centre is inside circle ``circle`` (1-based) now."""
+        return bool(self._inside[circle - 1])
+
     @property
     def solved(self) -> bool:
         return self._visited >= self._colours_needed

@@ -2,10 +2,14 @@
 
 import json
 
+import numpy as np
 import pytest
 
 from hilp.agents import explore
 from hilp.agents.domain import make
+from hilp.agents.nav_config import NavOptionConfig
+from hilp.agents.solver import attempt, run_trial
+from hilp.logic.terms import atom
 from hilp.cli import main
 from hilp.logic.contract import observed_properties
 
@@ -29,3 +33,37 @@ def test_frontier_offers_only_subgoals_the_world_can_run(small_layout):
     assert frontier and {str(g) for g in frontier} == {"achieve_obj(1)", "achieve_obj(2)", "achieve_obj(3)"}
     props = observed_properties(state, d.signature)
     assert props and all(g in d.subgoals(state) for g in frontier)
+
+
+def test_entering_a_circle_whose_constraint_fails_blocks_the_attempt_after_one_trial(small_layout):
+    d = make("robot_nav", small_layout)
+    d.reset(seed=0)
+    yellow = atom("achieve_obj", 2)  # yellow counts only after red, and nothing is visited yet
+    att = attempt(d, yellow, d.oracle(), 5, d.budget, np.random.default_rng(0))
+    (trial,) = att.trials
+    assert trial.blocked and not trial.success and trial.steps < d.budget
+    assert not att.transition.success and att.transition.next_state == att.transition.state
+    red = attempt(d, atom("achieve_obj", 1), d.oracle(), 5, d.budget, np.random.default_rng(0))
+    assert red.transition.success and not red.trials[-1].blocked
+    again = attempt(d, yellow, d.oracle(), 5, d.budget, np.random.default_rng(0))
+    assert again.transition.success and len(again.trials) == 1
+
+
+def test_stall_give_up_ends_a_trial_that_makes_no_progress(small_layout):
+    d = make("robot_nav", small_layout, NavOptionConfig(stall_steps=40))
+    d.reset(seed=0)
+
+    class Parked:
+        reads_input = False
+
+        def begin(self, subgoal, x):
+            return True
+
+        def act(self, x, rng, explore, epsilon):
+            return np.zeros(2, dtype=np.float32)
+
+    t = run_trial(d, atom("achieve_obj", 3), Parked(), d.budget, np.random.default_rng(0))
+    assert not t.success and t.steps == 40
+    off = make("robot_nav", small_layout)
+    off.reset(seed=0)
+    assert run_trial(off, atom("achieve_obj", 3), Parked(), off.budget, np.random.default_rng(0)).steps == off.budget
