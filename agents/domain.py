@@ -22,7 +22,7 @@ from __future__ import annotations
 import logging
 from importlib import metadata
 from pathlib import Path
-from typing import Any, ClassVar, NamedTuple, Optional, Protocol, Sequence, runtime_checkable
+from typing import Any, Callable, ClassVar, NamedTuple, Optional, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -156,7 +156,7 @@ class Domain(Protocol):
 
     def make_option(self, config: Any, seed: int) -> Option: ...  # the learned option (``config``: the DQN settings)
 
-    def pretrain(self, option: Option, steps: int, seed: int) -> int: ...  # pre-train the option; the steps taken
+    def pretrain(self, option: Option, steps: int, seed: int, progress: Optional[Callable[[int], None]] = None) -> int: ...  # pre-train the option, calling progress(steps so far) now and then; the steps taken
 
     # -- hilp record and hilp render -----------------------------------------------------------------
     def explore(self, rng: np.random.Generator) -> Atom: ...  # the random explorer's next subgoal

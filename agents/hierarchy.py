@@ -16,7 +16,7 @@ rule model and model episodes (:mod:`.ilp_agent`), ``sdrl`` a planner over remem
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import Optional
+from typing import Callable, Optional
 
 import numpy as np
 
@@ -76,6 +76,7 @@ class Hierarchy:
         self.reached: set = set()  # subgoal atoms reached in real episodes
         self.real_episodes = 0
         self.env_steps = 0
+        self.progress: Optional[Callable[[int], None]] = None  # called with the env steps so far, during episodes and pre-training
 
     def epsilon(self, episodes: int) -> float:
         return epsilon_at(self.config.high, self.real_episodes, episodes)
@@ -91,7 +92,7 @@ class Hierarchy:
         d, c = self.domain, self.config
         eps = self.epsilon(episodes)
         if self.real_episodes == 0:
-            self.env_steps += d.pretrain(self.option, c.pretrain, self.seed)  # pre-training steps count too
+            self.env_steps += d.pretrain(self.option, c.pretrain, self.seed, self._report)  # pre-training steps count too
         state = d.reset(seed=int(self.rng.integers(2**31)))
         self.initial = state
         self.reached.add(current_subgoal(state, d.signature))
@@ -112,6 +113,7 @@ class Hierarchy:
             out.transitions.append(replace(t, episode=self.real_episodes))
             out.high_steps += 1
             out.env_steps += t.steps
+            self._report(out.env_steps)
             out.ret += t.reward
             state = t.next_state
             self.reached.add(current_subgoal(state, d.signature))
@@ -122,6 +124,10 @@ class Hierarchy:
         self.env_steps += out.env_steps
         self.real_episodes += 1
         return out
+
+    def _report(self, steps: int) -> None:
+        if self.progress is not None:
+            self.progress(self.env_steps + steps)
 
     def trial_epsilon(self, k: int, trials: int) -> float:
         """The option's ε in trial k of K: its own schedule, rising to k/K as trials keep failing,

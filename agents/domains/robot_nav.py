@@ -165,13 +165,18 @@ class RobotNavDomain:
 
         return NavOption(self.env, self.settings, seed)
 
-    def pretrain(self, option, steps: int, seed: int) -> int:
+    def pretrain(self, option, steps: int, seed: int, progress=None) -> int:
         """Pre-train the option on random reachable targets; returns the low-level steps taken."""
         if steps <= 0:
             return 0
         from hilp.agents.nav_options import train_goal_option
 
-        return int(train_goal_option(option, self, steps, seed=seed)["steps"])
+        def report(done: int, stats: dict) -> bool:
+            if progress is not None:
+                progress(done)
+            return False
+
+        return int(train_goal_option(option, self, steps, seed=seed, callback=report, every=2000)["steps"])
 
     # -- hilp record and hilp render -------------------------------------------------------------
     def explore(self, rng: np.random.Generator) -> Atom:

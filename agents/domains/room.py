@@ -231,7 +231,7 @@ class RoomDomain:
 
         return DQNOption(N_INPUTS, N_ACTIONS, config, seed, initiation=has_opening)
 
-    def pretrain(self, option, steps: int, seed: int) -> int:
+    def pretrain(self, option, steps: int, seed: int, progress=None) -> int:
         if steps:
             raise InputError("--pretrain", "the room domain has no option pre-training")
         return 0

@@ -65,6 +65,7 @@ def _prefix(name: str) -> str:
 
 def run(args) -> int:
     import sys
+    import time
 
     from hilp.agents import domain
     from hilp.agents.config import config_from_arguments
@@ -112,6 +113,18 @@ def run(args) -> int:
         if bar is not None:
             bar.update(1)
             bar.set_postfix(success=f"{r.success_rate:.2f}", env_steps=r.agent.env_steps, rules=r.agent.n_rules)
+
+    last = [0.0]
+
+    def steps(n: int) -> None:  # inside an episode, and while pre-training: the env steps move
+        bar.set_postfix(success=f"{run.success_rate:.2f}", env_steps=n, rules=agent.n_rules, refresh=False)
+        now = time.monotonic()
+        if now - last[0] > 0.5:
+            bar.refresh()
+            last[0] = now
+
+    if bar is not None:
+        agent.progress = steps
 
     try:
         run.train(progress)

@@ -67,3 +67,17 @@ def test_stall_give_up_ends_a_trial_that_makes_no_progress(small_layout):
     off = make("robot_nav", small_layout)
     off.reset(seed=0)
     assert run_trial(off, atom("achieve_obj", 3), Parked(), off.budget, np.random.default_rng(0)).steps == off.budget
+
+
+def test_progress_reports_env_steps_while_pretraining_and_inside_an_episode(small_layout):
+    from hilp.agents.hierarchy import AgentConfig
+    from hilp.agents.train import TrainConfig, make_agent
+
+    agent = make_agent(TrainConfig(env="robot_nav", world=small_layout, agent="hdqn", episodes=1),
+                       AgentConfig(trials=1, t_max=3, pretrain=2500), domain_settings=NavOptionConfig(budget=100))
+    seen = []
+    agent.progress = seen.append
+    agent.episode(1)
+    assert seen == sorted(seen) and seen[-1] == agent.env_steps
+    assert any(2000 <= n <= 2600 for n in seen)  # reported during pre-training, before the first attempt
+    assert len([n for n in seen if n > 2500]) >= 1

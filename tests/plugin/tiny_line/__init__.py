@@ -189,7 +189,7 @@ class LineDomain:
 
         return DQNOption(4, 2, config, seed)
 
-    def pretrain(self, option, steps: int, seed: int) -> int:
+    def pretrain(self, option, steps: int, seed: int, progress=None) -> int:
         if steps:
             raise InputError("--pretrain", "tiny_line has no option pre-training")
         return 0
