@@ -165,6 +165,30 @@ class Domain(Protocol):
     def render_png(cls, world: str, path: str, seed: int = 0) -> None: ...
 
 
+class SubgoalOffer:
+    """``offer(state, known)``: the subgoal atoms over the objects named in a state and in ``known``
+    (:func:`hilp.logic.plan.offered_subgoals`), those ``runnable`` keeps, cached per (state, known) —
+    the usual body of :meth:`Domain.subgoals`."""
+
+    def __init__(self, signature: Signature, runnable: Optional[Callable[[Atom], bool]] = None, limit: int = 100000):
+        self.signature = signature
+        self.runnable = runnable
+        self.limit = limit
+        self._cache: dict = {}
+
+    def __call__(self, state: frozenset, known: frozenset = frozenset()) -> list:
+        from hilp.logic.plan import offered_subgoals
+
+        key = (state, known)
+        out = self._cache.get(key)
+        if out is None:
+            if len(self._cache) > self.limit:
+                self._cache.clear()
+            subs = offered_subgoals(state, self.signature, known)
+            out = self._cache[key] = subs if self.runnable is None else [g for g in subs if self.runnable(g)]
+        return list(out)
+
+
 # -- the registry ------------------------------------------------------------------------------------
 
 _registered: dict = {}  # name -> domain class or "module:attr", from register()

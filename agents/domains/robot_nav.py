@@ -28,11 +28,10 @@ import numpy as np
 
 import hilp.envs  # noqa: F401  (registers the environments)
 from hilp.envs.robot_nav import labels
-from hilp.logic.plan import offered_subgoals
 from hilp.logic.signature import Signature
 from hilp.logic.terms import Atom
 
-from ..domain import Step, TrialLog
+from ..domain import Step, SubgoalOffer, TrialLog
 from ..nav_config import NavOptionConfig
 
 BUILTIN_LAYOUTS = ("train", "test1", "test2")
@@ -79,7 +78,7 @@ class RobotNavDomain:
         self.signature = Signature.from_file(self.rules_dir() / "signature.lp")
         self.record_budget = self.budget
         self.record_subgoals = 5 * self.u.n
-        self._offered: dict = {}
+        self._offer = SubgoalOffer(self.signature, lambda g: isinstance(g.args[0].value, int))
         self._target = 0
 
     @classmethod
@@ -109,14 +108,7 @@ class RobotNavDomain:
 
     def subgoals(self, state: frozenset, known: frozenset = frozenset()) -> list:
         """``achieve_obj(Y)`` of the circles named in the state (never ``start``, which no option reaches); cached."""
-        key = (state, known)
-        out = self._offered.get(key)
-        if out is None:
-            if len(self._offered) > 100000:
-                self._offered.clear()
-            subs = offered_subgoals(state, self.signature, known)
-            out = self._offered[key] = [g for g in subs if isinstance(g.args[0].value, int)]
-        return list(out)
+        return self._offer(state, known)
 
     def save(self):
         return self.u.snapshot()

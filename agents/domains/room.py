@@ -40,11 +40,10 @@ from hilp.envs.room.constants import COLORS, PLANE_CELLS, PLANE_CORRIDOR, PLANE_
 from hilp.envs.room.layout import goal_room
 from hilp.envs.room.maps import BUILTIN_MAPS
 from hilp.logic.errors import InputError
-from hilp.logic.plan import offered_subgoals
 from hilp.logic.signature import Signature
 from hilp.logic.terms import Atom, atom
 
-from ..domain import Step, TrialLog
+from ..domain import Step, SubgoalOffer, TrialLog
 
 N_GOAL_FEATURES = 7
 _DIRS = ((-1, 0), (0, 1), (1, 0), (0, -1))
@@ -118,7 +117,7 @@ class RoomDomain:
         self.world = self.u.map.name
         self.signature = Signature.from_file(self.rules_dir() / "signature.lp")
         self.budget = int(self.settings.budget)
-        self._offered: dict = {}
+        self._offer = SubgoalOffer(self.signature)
         lay = self.u.layout
         cols = (lay.width - 1) // 4
         self._pos = [(0, 0)] + [divmod(x - 1, cols) for x in range(1, lay.n_rooms + 1)]
@@ -153,13 +152,7 @@ class RoomDomain:
 
     def subgoals(self, state: frozenset, known: frozenset = frozenset()) -> list:
         """``reach_room`` of the rooms named in the state (and in ``known`` extra facts); cached."""
-        key = (state, known)
-        out = self._offered.get(key)
-        if out is None:
-            if len(self._offered) > 100000:
-                self._offered.clear()
-            out = self._offered[key] = offered_subgoals(state, self.signature, known)
-        return list(out)
+        return self._offer(state, known)
 
     def save(self):
         return self.u.get_state()
