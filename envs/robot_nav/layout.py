@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Mapping, Union
 
 from hilp.logic.errors import InputError, Where
+from hilp.logic.fileio import read_text
 from hilp.logic.resources import shipped
 
 # The colours of the domain's signature (rules/robot_nav/signature.lp), in channel order.
@@ -65,14 +66,13 @@ def load_layout(source: Union[str, Path, Layout]) -> Layout:
 
 def layout_from_file(path: Union[str, Path]) -> Layout:
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as err:
-        raise InputError(str(path), f"cannot read layout: {err.strerror}") from None
+    text = read_text(path, "layout")
     try:
         obj = json.loads(text)
     except json.JSONDecodeError as err:
         raise InputError(Where(str(path), err.lineno, err.colno), f"not valid JSON: {err.msg}") from None
+    except RecursionError:
+        raise InputError(str(path), "not valid JSON: nested too deeply") from None
     return layout_from_json(obj, str(path), default_name=path.stem)
 
 

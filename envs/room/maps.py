@@ -15,11 +15,13 @@ from pathlib import Path
 from typing import Optional, Union
 
 from hilp.logic.errors import InputError, Where
+from hilp.logic.fileio import read_text
 from hilp.logic.resources import shipped
 
 from .constants import COLORS, FLOOR, KEY_CHARS, LOCK_CHARS, MAP_CHARS, PITCH, START, TARGET, WALL
 
 BUILTIN_MAPS = ("train", "test1", "test2")
+MAX_ROOMS_PER_SIDE = 24  # a larger lattice makes observations, tables and pictures too large to be meant
 
 
 @dataclass(frozen=True)
@@ -102,12 +104,7 @@ def load_map(source: Union[str, Path, RoomMap]) -> RoomMap:
         if not path.is_file():
             names = ", ".join(BUILTIN_MAPS)
             raise InputError(text_source, f"no such map file, and not a built-in map ({names})")
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as err:
-        raise InputError(str(path), f"cannot read map: {err.strerror}") from None
-    except UnicodeDecodeError:
-        raise InputError(str(path), "cannot read map: not UTF-8 text") from None
+    text = read_text(path, "map")
     name = text_source if text_source in BUILTIN_MAPS else path.stem
     return parse_map(text, origin=text_source if text_source in BUILTIN_MAPS else str(path), name=name)
 
@@ -128,6 +125,8 @@ def parse_map(text: str, origin: str = "<map>", name: str = "map") -> RoomMap:
             f"the map is {height} rows by {width} columns; a map of R×C rooms is (4R+1)×(4C+1), e.g. 17×17 for 4×4 rooms",
         )
     room_rows, room_cols = (height - 1) // PITCH, (width - 1) // PITCH
+    if max(room_rows, room_cols) > MAX_ROOMS_PER_SIDE:
+        raise InputError(where(height - 1), f"the map has {room_rows}×{room_cols} rooms; at most {MAX_ROOMS_PER_SIDE} a side")
     probe = RoomMap(name, grid, room_rows, room_cols, (1, 1), (1, 1), {}, ())
     found: dict = {}
     keys: dict = {}
@@ -163,6 +162,8 @@ def parse_map(text: str, origin: str = "<map>", name: str = "map") -> RoomMap:
         raise InputError(where(*target), f"the target lies in the start room {m.start_room}; put it in another room")
     if m.target_room not in _reachable(m):
         raise InputError(where(*target), f"the target room {m.target_room} cannot be reached from the start room {m.start_room}, even with every key")
+    if m.target_room not in _reachable(m, keys_found=True):
+        raise InputError(where(*target), f"the target room {m.target_room} lies behind locks whose keys no reachable room holds")
     return m
 
 
@@ -216,17 +217,27 @@ def _rooms_across(m: RoomMap, row: int, col: int) -> tuple:
     return (m.room_at(row, col - 1), m.room_at(row, col + 1))
 
 
-def _reachable(m: RoomMap) -> set:
-    """Rooms reachable from the start room through every corridor, locks open."""
+def _reachable(m: RoomMap, keys_found: bool = False) -> set:
+    """Rooms reachable from the start room through every corridor: with every lock open, or (with
+    ``keys_found``) through the locks whose colour of key lies in a room reached so far."""
     adjacent: dict = {}
     for c in m.corridors:
-        adjacent.setdefault(c.a, []).append(c.b)
-        adjacent.setdefault(c.b, []).append(c.a)
-    seen, todo = {m.start_room}, deque([m.start_room])
+        adjacent.setdefault(c.a, []).append((c.b, c.color))
+        adjacent.setdefault(c.b, []).append((c.a, c.color))
+    seen, todo, waiting = {m.start_room}, deque([m.start_room]), []
+    colours = set()
     while todo:
         room = todo.popleft()
-        for other in adjacent.get(room, ()):
-            if other not in seen:
-                seen.add(other)
-                todo.append(other)
+        if room in m.keys and m.keys[room] not in colours:
+            colours.add(m.keys[room])
+            todo.extend(waiting)  # a new colour: the rooms held up by locks try again
+            waiting = []
+        for other, color in adjacent.get(room, ()):
+            if other in seen:
+                continue
+            if keys_found and color is not None and color not in colours:
+                waiting.append(room)  # look again once a key turns up
+                continue
+            seen.add(other)
+            todo.append(other)
     return seen
