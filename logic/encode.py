@@ -80,3 +80,14 @@ def show_tagged(tag: str, patterns: Iterable[Atom]) -> str:
     """
     w = Var("W")
     return "#show.\n" + "".join(f"#show {tag_atom(tag, w, p)} : {tag_atom(tag, w, p)}.\n" for p in patterns)
+
+
+def externals(atoms: Iterable[Atom]) -> str:
+    """``#external a.`` for each atom: inputs a multi-shot grounding is asked about (:mod:`hilp.logic.multishot`)."""
+    return "".join(f"#external {a}.\n" for a in atoms)
+
+
+def bridge(target: str, source: str) -> str:
+    """``target(W,A) :- source(W,A).``: inputs held apart from the atoms rules derive, then joined."""
+    w, a = Var("W"), Var("A")
+    return f"{Clause(Atom(target, (w, a)), (Literal(Atom(source, (w, a))),))}\n"
