@@ -57,10 +57,11 @@ def tagged_clause(c: Clause, tag: str, head_tag: str, w: Var) -> Clause:
     return Clause(tag_atom(head_tag, w, c.head), tuple(body))
 
 
-def tagged(clauses: Sequence[Clause], tag: str, head_tag: str | None = None) -> str:
+def tagged(clauses: Sequence[Clause], tag: str, head_tag: str | None = None, world: Const | None = None) -> str:
     """The clauses as one program over tagged worlds: derived atoms stay in ``tag`` unless
-    ``head_tag`` names another predicate (then derivations do not chain)."""
-    w = fresh_var(clauses)
+    ``head_tag`` names another predicate (then derivations do not chain). With ``world``, the
+    clauses speak of that one world (a constant, or a part's parameter such as ``t``)."""
+    w = world if world is not None else fresh_var(clauses)
     return "".join(f"{tagged_clause(c, tag, head_tag or tag, w)}\n" for c in clauses)
 
 

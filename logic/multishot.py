@@ -162,3 +162,35 @@ class _Rules(clingo.Observer):
 
     def weight_rule(self, choice: bool, head, lower_bound: int, body) -> None:
         self.other = True
+
+
+class Steps:
+    """A program grounded part by part (a planning horizon growing one step at a time).
+
+    :meth:`add` hands clingo a parametrised part's text, :meth:`ground` grounds one instance of a
+    part (``("step", [3])``) on top of what is grounded already, and :meth:`satisfiable` solves
+    with the given externals true (every other one false, as clingo leaves them).
+    """
+
+    def __init__(self, *, origin: str = "<program>", scripts: bool = False):
+        if scripts:
+            asp._enable_python()
+        self._logger = asp._Logger()
+        self._ctl = clingo.Control(["--warn=none"], logger=self._logger, message_limit=5)
+        self._origin = origin
+
+    def add(self, part: str, params: list, text: str) -> None:
+        self._ctl.add(part, params, text)
+
+    def ground(self, part: str, args: list) -> None:
+        try:
+            self._ctl.ground([(part, [clingo.Number(a) if isinstance(a, int) else clingo.Function(a) for a in args])])
+        except RuntimeError as err:
+            detail = "; ".join(self._logger.errors) or str(err).split("error:", 1)[-1].strip() or "clingo could not ground the program"
+            raise InputError(self._origin, detail) from None
+
+    def set_external(self, text: str, value: bool) -> None:
+        self._ctl.assign_external(clingo.parse_term(text), value)
+
+    def satisfiable(self) -> bool:
+        return bool(self._ctl.solve().satisfiable)

@@ -11,14 +11,23 @@ contract step by step (``docs/rule-files.md``):
 - ``holds(T+1,_)`` by the contract's next-state formula.
 
 Plans are searched by iterative deepening (horizon 0, 1, ...), so the first plan found is shortest.
+The horizons without a plan are ruled out in **one** clingo grounding that grows a step at a time
+(:func:`steps_encoding`, :class:`hilp.logic.multishot.Steps`): step ``t``'s rules are grounded once,
+and each horizon is one more solve. The shortest horizon found, the plan itself is read from the
+program of that horizon alone (:func:`encoding`), so that among equally short plans the one
+returned is the one a fresh clingo Control over that program finds first, as always. The steps
+are replayed with the planner's one :class:`~hilp.logic.simulate.Simulator`, and plans are
+cached per state, goal, offer and horizon (:class:`Planner`).
 """
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 from typing import Iterable, Optional, Sequence
 
 from . import asp, contract, encode
+from .multishot import Steps
 from .rulefile import RuleFile
 from .signature import CUR_ACT, DEL, Signature
 from .terms import Atom, Const, sorted_atoms
@@ -78,6 +87,109 @@ def encoding(rules: RuleFile, signature: Signature) -> str:
     return "\n".join(lines) + "\n"
 
 
+def steps_encoding(rules: RuleFile, signature: Signature) -> str:
+    """:func:`encoding` as parts grounded one step at a time: ``#program step(t).`` holds the rules
+    of step t (from state t to state t+1); the horizon's goal test is :func:`goal_part`."""
+    sub = signature.subgoal
+    t = Const("t")  # the part's parameter
+    lines = [
+        "#program step(t).",
+        encode.tagged(rules.precondition, _PRE, world=t),
+        encode.tagged(rules.effect, _EFF, world=t),
+        f"{encode.WORLD}(t).",
+        "1 { act(t,G) : offer(G) } 1.",
+        "pre(t,A) :- holds(t,A).",
+        f"pre(t,{CUR_ACT}(X,Y)) :- cur(t,{sub.name}(X)), act(t,{sub.name}(Y)).",
+        ":- act(t,G), not pre(t,G).",
+        "eff(t,A) :- holds(t,A).",
+        "eff(t,G) :- act(t,G).",
+        "cur(t+1,G) :- act(t,G).",
+        f"holds(t+1,A) :- holds(t,A), not eff(t,{DEL}(A)).",
+    ]
+    for e in signature.events:
+        pat = encode.pattern(e.name, e.arity)
+        lines.append(f"holds(t+1,{pat}) :- eff(t,{pat}), not holds(t,{pat}).")
+    return "\n".join(lines) + "\n"
+
+
+def goal_part(goal: Sequence[Atom], signature: Signature) -> str:
+    """``#program goal(h).``: the goal holds at step h, while the external ``horizon(h)`` is true."""
+    sub = signature.subgoal.name
+    lines = ["#program goal(h).", "#external horizon(h)."]
+    for g in goal:
+        lines.append(f":- horizon(h), not cur(h,{g})." if g.pred == sub else f":- horizon(h), not holds(h,{g}).")
+    return "\n".join(lines) + "\n"
+
+
+class Planner:
+    """Plans over one rule file: its simulator, its step encoding and the plans found so far."""
+
+    def __init__(self, rules: RuleFile, signature: Signature):
+        from .simulate import Simulator
+
+        self.rules = rules
+        self.signature = signature
+        self.simulator = Simulator(rules, signature)
+        self._encoding = encoding(rules, signature)
+        self._steps = steps_encoding(rules, signature)
+        self._plans: dict = {}
+
+    def plan(self, state: Iterable[Atom], goal: Iterable[Atom], *, horizon: int = 10, offer: Optional[Sequence[Atom]] = None) -> Optional[Plan]:
+        """See :func:`plan`."""
+        state = frozenset(state)
+        current, rest = contract.split_state(state, self.signature)
+        goal = sorted_atoms(goal)  # the program, and so the plan clingo finds first, must not follow set order
+        options = list(offer) if offer is not None else offered_subgoals(state, self.signature, goal)
+        key = (state, tuple(goal), tuple(options), horizon)
+        if key in self._plans:
+            return self._plans[key]
+        initial = f"cur(0,{current}).\n" + encode.facts(Atom("holds", (Const(0), a)) for a in sorted(rest, key=str))
+        initial += encode.facts(Atom("offer", (g,)) for g in options)
+        h = self._shortest(initial, goal, horizon)
+        found = None if h is None else self._plan_at(state, initial, goal, h)
+        if len(self._plans) > 10_000:
+            self._plans.clear()
+        self._plans[key] = found
+        return found
+
+    def _shortest(self, initial: str, goal: list, horizon: int) -> Optional[int]:
+        """The least horizon with a plan, from one grounding grown a step at a time; None if none."""
+        steps = Steps(origin=self.rules.path, scripts=bool(self.rules.scripts))
+        steps.add("base", [], initial)
+        steps.add("step", ["t"], self._steps)
+        steps.add("goal", ["h"], goal_part(goal, self.signature))
+        steps.ground("base", [])
+        for h in range(horizon + 1):
+            if h:
+                steps.ground("step", [h - 1])
+                steps.set_external(f"horizon({h - 1})", False)
+            steps.ground("goal", [h])
+            steps.set_external(f"horizon({h})", True)
+            if steps.satisfiable():
+                return h
+        return None
+
+    def _plan_at(self, state: frozenset, initial: str, goal: list, h: int) -> Plan:
+        """The plan of horizon ``h`` that a fresh Control over that horizon's program finds first."""
+        acts = _acts_at(self.rules, self.signature, self._encoding + initial, goal, h)
+        assert acts is not None, "the step encoding and the horizon's program agree"
+        states = [state]
+        for g in acts:
+            states.append(self.simulator.simulate(states[-1], g).next_state)
+        return Plan(tuple(acts), tuple(states))
+
+
+_planners: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def planner(rules: RuleFile, signature: Signature) -> Planner:
+    """The :class:`Planner` of this rule file object (made once, dropped with the rule file)."""
+    found = _planners.get(rules)
+    if found is None or found.signature is not signature:
+        found = _planners[rules] = Planner(rules, signature)
+    return found
+
+
 def plan(rules: RuleFile, signature: Signature, state: Iterable[Atom], goal: Iterable[Atom], *, horizon: int = 10, offer: Optional[Sequence[Atom]] = None) -> Optional[Plan]:
     """The shortest plan (at most ``horizon`` steps) after which every goal atom holds; None if none.
 
@@ -85,31 +197,40 @@ def plan(rules: RuleFile, signature: Signature, state: Iterable[Atom], goal: Ite
     is a conjunction, so its atoms are put in one order (:func:`sorted_atoms`): a set and a list of
     the same atoms give the same plan. The subgoals on offer are used in the order given.
     """
+    return planner(rules, signature).plan(state, goal, horizon=horizon, offer=offer)
+
+
+def plan_fresh(rules: RuleFile, signature: Signature, state: Iterable[Atom], goal: Iterable[Atom], *, horizon: int = 10, offer: Optional[Sequence[Atom]] = None) -> Optional[Plan]:
+    """:func:`plan` the plain way: a fresh Control per horizon, steps replayed with fresh Controls
+    (:meth:`~hilp.logic.simulate.Simulator.simulate_fresh`). The baseline benchmarks compare with;
+    tests hold the two equal."""
+    from .simulate import Simulator
+
     state = frozenset(state)
     current, rest = contract.split_state(state, signature)
-    goal = sorted_atoms(goal)  # the program, and so the plan clingo finds first, must not follow set order
+    goal = sorted_atoms(goal)
     options = list(offer) if offer is not None else offered_subgoals(state, signature, goal)
-    base = [encoding(rules, signature), f"cur(0,{current}).\n", encode.facts(Atom("holds", (Const(0), a)) for a in sorted(rest, key=str))]
-    base.append(encode.facts(Atom("offer", (g,)) for g in options))
-    sub = signature.subgoal.name
+    initial = f"cur(0,{current}).\n" + encode.facts(Atom("holds", (Const(0), a)) for a in sorted(rest, key=str))
+    initial += encode.facts(Atom("offer", (g,)) for g in options)
+    program = encoding(rules, signature) + initial
     for h in range(horizon + 1):
-        checks = []
-        for g in goal:
-            checks.append(f":- not cur({h},{g}).\n" if g.pred == sub else f":- not holds({h},{g}).\n")
-        steps = encode.facts(Atom("step", (Const(t),)) for t in range(h))
-        symbols = asp.solve([("base", "".join(base) + steps + "".join(checks))], ["base"], origin=rules.path, shown=True, scripts=bool(rules.scripts), none_if_unsat=True)
-        if symbols is None:
+        acts = _acts_at(rules, signature, program, goal, h)
+        if acts is None:
             continue
-        acts = sorted((s.arguments[0].number, asp.symbol_to_atom(s.arguments[1])) for s in symbols)
-        return _replay(rules, signature, state, [a for _, a in acts])
+        sim = Simulator(rules, signature)
+        states = [state]
+        for g in acts:
+            states.append(sim.simulate_fresh(states[-1], g).next_state)
+        return Plan(tuple(acts), tuple(states))
     return None
 
 
-def _replay(rules: RuleFile, signature: Signature, state: frozenset, steps: list[Atom]) -> Plan:
-    from .simulate import Simulator
-
-    sim = Simulator(rules, signature)
-    states = [state]
-    for g in steps:
-        states.append(sim.simulate(states[-1], g).next_state)
-    return Plan(tuple(steps), tuple(states))
+def _acts_at(rules: RuleFile, signature: Signature, program: str, goal: list, h: int) -> Optional[list]:
+    """The subgoals of the first plan a fresh Control finds over ``h`` steps of ``program``; None if none."""
+    sub = signature.subgoal.name
+    checks = "".join(f":- not cur({h},{g}).\n" if g.pred == sub else f":- not holds({h},{g}).\n" for g in goal)
+    steps = encode.facts(Atom("step", (Const(t),)) for t in range(h))
+    symbols = asp.solve([("base", program + steps + checks)], ["base"], origin=rules.path, shown=True, scripts=bool(rules.scripts), none_if_unsat=True)
+    if symbols is None:
+        return None
+    return [a for _, a in sorted((s.arguments[0].number, asp.symbol_to_atom(s.arguments[1])) for s in symbols)]

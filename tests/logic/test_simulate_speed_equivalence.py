@@ -167,3 +167,22 @@ def test_random_navigation_states_are_answered_as_by_a_fresh_control(nav_sim, he
     state = facts | {atom("achieve_obj", here)}
     subgoal = atom("achieve_obj", target)
     assert nav_sim.simulate(state, subgoal) == nav_sim.simulate_fresh(state, subgoal)
+
+
+@pytest.mark.parametrize("domain", sorted(DOMAINS))
+def test_plans_are_those_of_a_fresh_control_per_horizon(domain):
+    from hilp.logic.plan import plan, plan_fresh
+
+    sig = _sig(domain)
+    rules = load_rules(shipped(domain, "reference.lp"), sig)
+    goals = {"room": [[atom("reach_room", 16)], [atom("reach_room", 9)], [atom("has_key_color", "red"), atom("reach_room", 1)]],
+             "robot_nav": [[atom("visited_yellow")], [atom("visited_black"), atom("visited_red")], [atom("achieve_obj", 2)]]}[domain]
+    states = list(dict.fromkeys(t.state for t in _logs(domain)))[::7][:25]
+    found = 0
+    for s in states:
+        for g in goals:
+            for horizon in (3, 6):
+                want = plan_fresh(rules, sig, s, g, horizon=horizon)
+                assert plan(rules, sig, s, g, horizon=horizon) == want
+                found += want is not None
+    assert found  # some of them have plans
