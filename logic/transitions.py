@@ -84,7 +84,7 @@ def transition_from_json(obj: object, signature: Signature, where: Where) -> Tra
         for text in obj[key]:
             if not isinstance(text, str):
                 raise InputError(where, f"{key!r} holds atom strings, got {text!r}")
-            out.append(_atom(text, where))
+            out.append(read_atom(text, where))
         if len(out) > limits.current().atoms:
             limits.check("atoms", len(out), where, f"the number of atoms in {key!r}")
         return frozenset(out)
@@ -103,7 +103,7 @@ def transition_from_json(obj: object, signature: Signature, where: Where) -> Tra
         raise InputError(where, f"'env' must be a string, got {env!r}")
     t = Transition(
         atoms("state"),
-        _atom(obj["subgoal"], where),
+        read_atom(obj["subgoal"], where),
         atoms("next_state"),
         obj["success"],
         reward,
@@ -115,7 +115,7 @@ def transition_from_json(obj: object, signature: Signature, where: Where) -> Tra
     return t
 
 
-def _atom(text: str, where: Where) -> Atom:
+def read_atom(text: str, where: Where) -> Atom:
     """A log atom: scanned as clingo text first (range, nesting, characters), then parsed."""
     check_atom_text(text, where)
     try:

@@ -70,16 +70,16 @@ def add_rule_query(parser: argparse.ArgumentParser, subgoal_help: str, *, subgoa
 
 def load_query(args) -> tuple:
     """(signature, rules, state, subgoal, observed) from :func:`add_rule_query`'s arguments, all checked."""
-    from hilp.logic.asp import parse_atom
+    from hilp.logic.errors import Where
     from hilp.logic.signature import PROPERTY, SUBGOAL
-    from hilp.logic.transitions import check_state
+    from hilp.logic.transitions import check_state, read_atom
 
     sig, rules = load_domain(args.rules, args.signature, args.allow_scripts)
     state = read_facts(args.state, "--state")
     check_state(state, sig, "--state")
     subgoal = observed = None
     if getattr(args, "subgoal", None) is not None:
-        subgoal = parse_atom(args.subgoal, "--subgoal")
+        subgoal = read_atom(args.subgoal, Where("--subgoal"))
         sig.check_atom(subgoal, "--subgoal", roles=(SUBGOAL,))
     if getattr(args, "observed", None) is not None:
         observed = read_facts(args.observed, "--observed")
