@@ -76,6 +76,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         limits.configure(limits.from_flags(args.limit))
         if own_process and args.command in GROUNDING:
+            _bound_time(args.command, limits.current().seconds)  # its thread first: it needs memory to start
             _bound_memory(limits.current().memory_mb)
         return int(args._run(args) or 0)
     except HilpError as err:
@@ -97,6 +98,24 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
 
 def _one_line(text: str) -> str:
     return " ".join(text.split()) if "\n" in text else text
+
+
+def _bound_time(command: str, seconds: int) -> None:
+    """End this process with one line and exit 2 after ``seconds``: clingo grounds in C with the
+    interpreter lock released, so a watchdog thread runs even while a grounding never returns.
+    Only commands that write nothing run under it (nothing can be left half-written)."""
+    if seconds <= 0:
+        return
+    import os
+    import threading
+
+    def stop() -> None:
+        print(f"hilp {command}: error: stopped after {seconds} s, the limit seconds={seconds} (raise it with --limit seconds=N)", file=sys.stderr, flush=True)
+        os._exit(2)
+
+    timer = threading.Timer(seconds, stop)
+    timer.daemon = True
+    timer.start()
 
 
 def _bound_memory(megabytes: int) -> None:

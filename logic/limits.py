@@ -23,14 +23,15 @@ class Limits:
 
     max_body: int = 6  # most body literals a signature's max_body may ask for
     max_vars: int = 6  # most variables a signature's max_vars may ask for
-    rule_vars: int = 12  # most distinct variables in one rule of a loaded rule file
-    rule_body: int = 16  # most body literals in one rule of a loaded rule file
+    rule_vars: int = 8  # most distinct variables in one rule of a loaded rule file
+    rule_body: int = 10  # most body literals in one rule of a loaded rule file
     horizon: int = 100  # most steps `hilp plan --horizon` may search
     depth: int = 64  # deepest nesting of parentheses in any ASP text or atom
     text_bytes: int = 8 * 2**20  # largest rule file, signature or facts file
     line_bytes: int = 2**20  # longest line of a transition log
     atoms: int = 100_000  # most atoms in one state of a log or a --state
-    memory_mb: int = 8192  # address space of a command that grounds (0: no limit)
+    memory_mb: int = 8192  # address space of a command that grounds, in MiB (0: no limit)
+    seconds: int = 900  # wall-clock time of a command that grounds (0: no limit)
 
 
 _current = Limits()

@@ -35,13 +35,13 @@ def test_the_reference_rules_meet_every_bound(room_sig, nav_sig):
 
 
 def test_rule_size_is_bounded_and_the_bound_can_be_raised(room_sig):
-    body = ", ".join(f"connect(X{i},X{i + 1})" for i in range(13))
+    body = ", ".join(f"connect(X{i},X{i + 1})" for i in range(8))
     text = PRE + f"#program effect.\nvisited(X0) :- reach_room(X0), {body}.\n"
-    with pytest.raises(LimitError, match=r"r.lp:4: the number of variables of this rule is 14, over the limit rule_vars=12 \(raise it with --limit rule_vars=14\)"):
+    with pytest.raises(LimitError, match=r"r.lp:4: the number of variables of this rule is 9, over the limit rule_vars=8 \(raise it with --limit rule_vars=9\)"):
         rules_from_text(text, room_sig, "r.lp")
-    with limits.configured(rule_vars=14):
+    with limits.configured(rule_vars=9):
         assert len(rules_from_text(text, room_sig, "r.lp").effect) == 1
-        with limits.configured(rule_body=13), pytest.raises(LimitError, match="body literals of this rule is 14, over the limit rule_body=13"):
+        with limits.configured(rule_body=8), pytest.raises(LimitError, match="body literals of this rule is 9, over the limit rule_body=8"):
             rules_from_text(text, room_sig, "r.lp")
 
 
