@@ -75,3 +75,13 @@ def test_limit_flags_are_checked():
     for spec in ("nope=3", "max_body", "max_body=x", "depth=-1"):
         with pytest.raises(Exception, match="--limit"):
             limits.from_flags([spec])
+
+
+def test_the_untrusted_input_page_lists_every_limit_with_its_default():
+    import re
+    from dataclasses import fields
+    from pathlib import Path
+
+    page = (Path(__file__).resolve().parents[2] / "docs" / "untrusted-input.md").read_text(encoding="utf-8")
+    table = dict(re.findall(r"^\| `(\w+)` \| (\d+) \|", page, re.M))
+    assert table == {f.name: str(f.default) for f in fields(limits.Limits)}
