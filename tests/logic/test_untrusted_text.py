@@ -134,3 +134,11 @@ def test_text_size_is_bounded(tmp_path):
     with limits.configured(text_bytes=100), pytest.raises(LimitError, match=r"over the limit text_bytes=100 \(raise it with --limit text_bytes="):
         read_text(path, "rule file")
     assert read_text(path, "rule file").startswith("% x")
+
+
+def test_a_statement_from_another_file_is_refused_even_past_the_scanner(included, monkeypatch):
+    import hilp.logic.parse as parse
+
+    monkeypatch.setattr(parse, "scan", lambda *a, **k: None)  # as if the scanner missed it
+    with pytest.raises(UnsafeInputError, match=r"t.lp: a statement read from .*other.lp: #include is refused"):
+        parse.parse_program(f'#program p.\n#include "{included}".\n', "t.lp")
