@@ -111,3 +111,10 @@ def test_train_rules_with_a_script_do_not_advise_a_missing_flag(cli, one_episode
     rules.write_text("#script (python)\nimport os\n#end.\n#program precondition.\n")
     rc, _, err = cli("train", "--map", str(one_episode / "open.txt"), "--agent", "ilp", "--episodes", "1", "--out", str(tmp_path / "o"), "--rules", str(rules), *FAST)
     assert rc == 2 and "r.lp:1:1: #script is refused" in err and "--allow-scripts" not in err
+
+
+@pytest.mark.parametrize("value", ["-1", "1" * 30])
+def test_train_seeds_outside_the_range_are_one_line(cli, one_episode, tmp_path, value):
+    rc, _, err = cli("train", "--map", str(one_episode / "open.txt"), "--agent", "hdqn", "--episodes", "1", "--seed", value, "--out", str(tmp_path / "o"), *FAST)
+    assert rc == 2 and len(err.strip().splitlines()) == 1 and "--seed: a seed lies in [0, 4294967295]" in err
+    assert not (tmp_path / "o").exists()

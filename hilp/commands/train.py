@@ -75,8 +75,12 @@ def run(args) -> int:
     from hilp.agents.train import Run, TrainConfig, make_agent
     from hilp.logic.errors import InputError
 
+    from hilp.commands._common import SEED_MAX
+
     if args.episodes < 1:
         raise InputError("--episodes", f"must be at least 1, got {args.episodes}")
+    if not 0 <= args.seed <= SEED_MAX:
+        raise InputError("--seed", f"a seed lies in [0, {SEED_MAX}], got {str(args.seed)[:40]}")
     from hilp.commands._common import world_inputs
     from hilp.logic.fileio import check_output_folder
     from hilp.logic.errors import OutputError
