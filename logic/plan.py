@@ -13,7 +13,8 @@ contract step by step (``docs/rule-files.md``):
 Plans are searched by iterative deepening (horizon 0, 1, ...), so the first plan found is shortest.
 The horizons without a plan are ruled out in **one** clingo grounding that grows a step at a time
 (:func:`steps_encoding`, :class:`hilp.logic.multishot.Steps`): step ``t``'s rules are grounded once,
-and each horizon is one more solve. The shortest horizon found, the plan itself is read from the
+and each horizon is one more solve. The grounding of an initial state serves every goal asked of
+it (each goal is a small part of its own, switched on by an external). The shortest horizon found, the plan itself is read from the
 program of that horizon alone (:func:`encoding`), so that among equally short plans the one
 returned is the one a fresh clingo Control over that program finds first, as always. The steps
 are replayed with the planner's one :class:`~hilp.logic.simulate.Simulator`, and plans are
@@ -33,6 +34,7 @@ from .signature import CUR_ACT, DEL, Signature
 from .terms import Atom, Const, sorted_atoms
 
 _PRE, _EFF = "pre", "eff"
+MAX_SEARCHES = 64  # step groundings kept per planner, one per initial state and offer
 
 
 @dataclass(frozen=True)
@@ -112,13 +114,53 @@ def steps_encoding(rules: RuleFile, signature: Signature) -> str:
     return "\n".join(lines) + "\n"
 
 
-def goal_part(goal: Sequence[Atom], signature: Signature) -> str:
-    """``#program goal(h).``: the goal holds at step h, while the external ``horizon(h)`` is true."""
+def goal_part(goal: Sequence[Atom], signature: Signature, k: int) -> str:
+    """``#program goal_k(h).``: goal k holds at step h, while the external ``horizon(k,h)`` is true."""
     sub = signature.subgoal.name
-    lines = ["#program goal(h).", "#external horizon(h)."]
+    lines = [f"#program goal_{k}(h).", f"#external horizon({k},h)."]
     for g in goal:
-        lines.append(f":- horizon(h), not cur(h,{g})." if g.pred == sub else f":- horizon(h), not holds(h,{g}).")
+        lines.append(f":- horizon({k},h), not cur(h,{g})." if g.pred == sub else f":- horizon({k},h), not holds(h,{g}).")
     return "\n".join(lines) + "\n"
+
+
+class _Search:
+    """The step grounding from one initial state (and offer), shared by every goal asked of it."""
+
+    def __init__(self, planner: "Planner", initial: str):
+        self._steps = Steps(origin=planner.rules.path, scripts=bool(planner.rules.scripts))
+        self._steps.add("base", [], initial)
+        self._steps.add("step", ["t"], planner._steps)
+        self._steps.ground("base", [])
+        self._signature = planner.signature
+        self._grounded_steps = 0
+        self._goals: dict = {}  # goal -> (k, horizons grounded for it)
+        self._on: Optional[str] = None  # the external true now
+
+    def shortest(self, goal: tuple, horizon: int) -> Optional[int]:
+        """The least horizon at most ``horizon`` with a plan to ``goal``; None if none."""
+        if goal not in self._goals:
+            k = len(self._goals)
+            self._steps.add(f"goal_{k}", ["h"], goal_part(goal, self._signature, k))
+            self._goals[goal] = [k, 0]
+        entry = self._goals[goal]
+        k = entry[0]
+        for h in range(horizon + 1):
+            while self._grounded_steps < h:
+                self._steps.ground("step", [self._grounded_steps])
+                self._grounded_steps += 1
+            while entry[1] <= h:
+                self._steps.ground(f"goal_{k}", [entry[1]])
+                entry[1] += 1
+            self._switch(f"horizon({k},{h})")
+            if self._steps.satisfiable():
+                return h
+        return None
+
+    def _switch(self, external: str) -> None:
+        if self._on is not None:
+            self._steps.set_external(self._on, False)
+        self._steps.set_external(external, True)
+        self._on = external
 
 
 class Planner:
@@ -133,6 +175,7 @@ class Planner:
         self._encoding = encoding(rules, signature)
         self._steps = steps_encoding(rules, signature)
         self._plans: dict = {}
+        self._searches: dict = {}  # (state, offer) -> _Search, least recently used first
 
     def plan(self, state: Iterable[Atom], goal: Iterable[Atom], *, horizon: int = 10, offer: Optional[Sequence[Atom]] = None) -> Optional[Plan]:
         """See :func:`plan`."""
@@ -145,29 +188,16 @@ class Planner:
             return self._plans[key]
         initial = f"cur(0,{current}).\n" + encode.facts(Atom("holds", (Const(0), a)) for a in sorted(rest, key=str))
         initial += encode.facts(Atom("offer", (g,)) for g in options)
-        h = self._shortest(initial, goal, horizon)
+        search = self._searches.pop((state, key[2]), None) or _Search(self, initial)
+        self._searches[(state, key[2])] = search  # most recently used last
+        if len(self._searches) > MAX_SEARCHES:
+            del self._searches[next(iter(self._searches))]
+        h = search.shortest(key[1], horizon)
         found = None if h is None else self._plan_at(state, initial, goal, h)
         if len(self._plans) > 10_000:
             self._plans.clear()
         self._plans[key] = found
         return found
-
-    def _shortest(self, initial: str, goal: list, horizon: int) -> Optional[int]:
-        """The least horizon with a plan, from one grounding grown a step at a time; None if none."""
-        steps = Steps(origin=self.rules.path, scripts=bool(self.rules.scripts))
-        steps.add("base", [], initial)
-        steps.add("step", ["t"], self._steps)
-        steps.add("goal", ["h"], goal_part(goal, self.signature))
-        steps.ground("base", [])
-        for h in range(horizon + 1):
-            if h:
-                steps.ground("step", [h - 1])
-                steps.set_external(f"horizon({h - 1})", False)
-            steps.ground("goal", [h])
-            steps.set_external(f"horizon({h})", True)
-            if steps.satisfiable():
-                return h
-        return None
 
     def _plan_at(self, state: frozenset, initial: str, goal: list, h: int) -> Plan:
         """The plan of horizon ``h`` that a fresh Control over that horizon's program finds first."""
