@@ -24,6 +24,7 @@ class PPOConfig:
     hidden: int = 64  # units in each of the two hidden layers (Appendix D)
     init_log_std: float = -0.5  # initial log standard deviation of the Gaussian policy
     norm_adv: bool = True  # normalise advantages over the rollout
+    backend: str = "numpy"  # where the minibatch epochs run: numpy (the same update, several times faster) or torch (autograd)
 
 
 @dataclass(frozen=True)

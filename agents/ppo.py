@@ -164,10 +164,12 @@ def ppo_loss(model: ActorCritic, x, a, logp_old, adv, returns, config: PPOConfig
 LOSS_NAMES = ("policy_loss", "value_loss", "entropy", "clipfrac", "approx_kl")  # the rows of ppo_loss's stats
 
 
-def ppo_update(model: ActorCritic, optimizer: torch.optim.Optimizer, buffer: RolloutBuffer, config: PPOConfig, generator: torch.Generator) -> dict:
+def ppo_update(model: ActorCritic, optimizer: torch.optim.Optimizer, buffer: RolloutBuffer, config: PPOConfig, generator: torch.Generator, backend: str = "numpy") -> dict:
     """GAE over ``buffer`` with the current model, then ``update_epochs`` epochs of clipped PPO.
 
-    Returns the mean of each loss statistic (``losses/`` names) over the last epoch.
+    ``backend`` "numpy" runs the minibatch epochs in numpy (:mod:`hilp.agents.ppo_numpy`, the same
+    update at a fraction of the cost), "torch" through autograd and ``optimizer``. Returns the
+    mean of each loss statistic (``losses/`` names) over the last epoch.
     """
     n = buffer.size
     x = torch.from_numpy(buffer.x[:n])
@@ -179,6 +181,24 @@ def ppo_update(model: ActorCritic, optimizer: torch.optim.Optimizer, buffer: Rol
     adv, returns = torch.from_numpy(adv), torch.from_numpy(returns)
     if config.norm_adv and n > 1:
         adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+    if backend == "numpy":
+        from .ppo_numpy import minibatch_epochs
+
+        rows = minibatch_epochs(model, optimizer, buffer.x[:n], buffer.a[:n], logp_old.numpy(), adv.numpy(), returns.numpy(), config, generator)
+        stats = [torch.from_numpy(r) for r in rows]
+    elif backend == "torch":
+        stats = _torch_epochs(model, optimizer, x, a, logp_old, adv, returns, config, generator)
+    else:
+        raise ValueError(f"backend must be numpy or torch, got {backend!r}")
+    means = torch.stack(stats).mean(0).tolist()
+    out = {f"losses/{k}": v for k, v in zip(LOSS_NAMES, means)}
+    var = float(returns.var())
+    out["losses/explained_variance"] = float("nan") if var == 0 else 1.0 - float((returns - values).var()) / var
+    return out
+
+
+def _torch_epochs(model, optimizer, x, a, logp_old, adv, returns, config: PPOConfig, generator) -> list:
+    n = len(x)
     params = list(model.parameters())
     stats = []
     for _ in range(config.update_epochs):
@@ -192,11 +212,7 @@ def ppo_update(model: ActorCritic, optimizer: torch.optim.Optimizer, buffer: Rol
             nn.utils.clip_grad_norm_(params, config.max_grad_norm, foreach=True)
             optimizer.step()
             stats.append(s)
-    means = torch.stack(stats).mean(0).tolist()
-    out = {f"losses/{k}": v for k, v in zip(LOSS_NAMES, means)}
-    var = float(returns.var())
-    out["losses/explained_variance"] = float("nan") if var == 0 else 1.0 - float((returns - values).var()) / var
-    return out
+    return stats
 
 
 class PPOAgent:
@@ -241,7 +257,7 @@ class PPOAgent:
 
     def update(self) -> dict:
         """PPO on what the buffer holds now, then empty it."""
-        self.last_stats = ppo_update(self.model, self.optimizer, self.buffer, self.config, self.generator)
+        self.last_stats = ppo_update(self.model, self.optimizer, self.buffer, self.config, self.generator, self.config.backend)
         self.buffer.clear()
         self.updates += 1
         self._actor = None

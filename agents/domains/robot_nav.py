@@ -119,7 +119,7 @@ class RobotNavDomain:
     # -- one trial -------------------------------------------------------------------------------
     def begin(self, subgoal: Atom) -> None:
         self._target = labels.target_of(subgoal, self.u.n)
-        self._best, self._since = self._distance(), 0
+        self._best, self._since = (self._distance() if self.settings.stall_steps > 0 else 0.0), 0
 
     def _constraint_holds(self) -> bool:
         lay = self.u.layout
@@ -135,12 +135,14 @@ class RobotNavDomain:
     def step(self, action) -> Step:
         r, terminated, visit = self.u.advance(action)
         success = visit == self._target
-        d = self._distance()
-        if d < self._best - self.settings.stall_gain:
-            self._best, self._since = d, 0
-        else:
-            self._since += 1
-        stalled = 0 < self.settings.stall_steps <= self._since
+        stalled = False
+        if self.settings.stall_steps > 0:
+            d = self._distance()
+            if d < self._best - self.settings.stall_gain:
+                self._best, self._since = d, 0
+            else:
+                self._since += 1
+            stalled = self._since >= self.settings.stall_steps
         blocked = not success and self.u.inside(self._target) and not self._constraint_holds()
         return Step(r, success or terminated or stalled or blocked, success, blocked)
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import torch
 
-from hilp.agents.ppo import ActorCritic, PPOAgent, PPOConfig, gae, train_env
+from hilp.agents.ppo import ActorCritic, PPOAgent, PPOConfig, gae, ppo_update, train_env
 
 
 class PointToTarget(gym.Env):
@@ -104,3 +104,54 @@ def test_input_scale_is_part_of_the_model():
     assert torch.equal(m.state_dict()["scale"], torch.tensor([2.0, 0.5]))
     with pytest.raises(RuntimeError):
         m.load_state_dict({k: v for k, v in m.state_dict().items() if k != "scale"})
+
+
+def _filled_agent(seed=0, n=128):
+    rng = np.random.default_rng(seed)
+    agent = PPOAgent(12, 2, PPOConfig(n_steps=n), seed=seed, scale=rng.uniform(0.5, 2.0, 12).astype(np.float32))
+    for _ in range(n):
+        x = rng.normal(size=12).astype(np.float32)
+        agent.buffer.add(x, agent.act(x), float(rng.normal()), rng.normal(size=12).astype(np.float32), rng.random() < 0.05, rng.random() < 0.03)
+    return agent
+
+
+def test_numpy_gradient_of_the_ppo_loss_equals_torch_autograd():
+    from hilp.agents.ppo import ppo_loss
+    from hilp.agents.ppo_numpy import FlatParams, loss_and_grad
+
+    agent = _filled_agent()
+    model, cfg = agent.model, agent.config
+    rng = np.random.default_rng(1)
+    x = torch.from_numpy(agent.buffer.x[:16])
+    a = torch.from_numpy(agent.buffer.a[:16])
+    with torch.no_grad():
+        logp_old = model.evaluate(x, a)[0] + torch.from_numpy(rng.normal(0, 0.3, 16).astype(np.float32))  # ratios on both sides of the clip
+    adv = torch.from_numpy(rng.normal(size=16).astype(np.float32))
+    ret = torch.from_numpy(rng.normal(size=16).astype(np.float32))
+    loss, stats = ppo_loss(model, x, a, logp_old, adv, ret, cfg)
+    model.zero_grad()
+    loss.backward()
+    flat = FlatParams(model)
+    grad = np.zeros_like(flat.flat)
+    mine = loss_and_grad(flat, flat.flat, grad, (x * model.scale).numpy(), a.numpy(), logp_old.numpy(), adv.numpy(), ret.numpy(), cfg)
+    for name, g in flat.named(grad).items():
+        np.testing.assert_allclose(g, dict(model.named_parameters())[name].grad.numpy(), rtol=1e-4, atol=1e-6, err_msg=name)
+    np.testing.assert_allclose(mine, stats.numpy(), rtol=1e-4, atol=1e-6)
+    assert 0 < stats[3] < 1  # some ratios were clipped, some not: both branches of the gradient ran
+
+
+def test_numpy_update_equals_the_torch_update():
+    import copy
+
+    agent = _filled_agent(seed=3)
+    m1, o1 = agent.model, agent.optimizer
+    m2 = copy.deepcopy(m1)
+    o2 = torch.optim.Adam(m2.parameters(), lr=agent.config.lr, eps=1e-5, foreach=True)
+    for round_ in range(2):  # the second round starts from the Adam state the first wrote back
+        s1 = ppo_update(m1, o1, agent.buffer, agent.config, torch.Generator().manual_seed(round_), backend="torch")
+        s2 = ppo_update(m2, o2, agent.buffer, agent.config, torch.Generator().manual_seed(round_), backend="numpy")
+        for (name, p1), p2 in zip(m1.named_parameters(), m2.parameters()):
+            np.testing.assert_allclose(p2.detach().numpy(), p1.detach().numpy(), rtol=1e-4, atol=2e-6, err_msg=name)
+        assert s1.keys() == s2.keys() and all(abs(s1[k] - s2[k]) < 1e-4 * max(1.0, abs(s1[k])) for k in s1)
+    st1, st2 = o1.state_dict()["state"], o2.state_dict()["state"]
+    assert [float(st1[i]["step"]) for i in st1] == [float(st2[i]["step"]) for i in st2]
