@@ -86,13 +86,21 @@ class RuleModel:
                 new.append(key)
         while len(self.counts) > self.config.max_buffer:
             self.counts.pop(next(iter(self.counts)))
-        bad = [t for t in new if not self.explains(t)]
+        bad = self.unexplained(new)
         self.pending += len(bad)
         self.pending_successes += sum(1 for t in bad if t.success)
         return len(bad)
 
     def explains(self, t: Transition) -> bool:
-        p = self.simulator.simulate(t.state, t.subgoal, t.next_state)
+        return self._explained(t, self.simulator.simulate(t.state, t.subgoal, t.next_state))
+
+    def unexplained(self, transitions: Iterable[Transition]) -> list:
+        """The transitions the rules get wrong, asked of the simulator as one batch (one grounding)."""
+        transitions = list(transitions)
+        predictions = self.simulator.simulate_batch([Query(t.state, t.subgoal, t.next_state) for t in transitions])
+        return [t for t, p in zip(transitions, predictions) if not self._explained(t, p)]
+
+    def _explained(self, t: Transition, p: Prediction) -> bool:
         return precondition_ok(t, p) and (not t.success or next_state_ok(t, p, self.signature))
 
     def update(self, episode: int) -> bool:
@@ -110,7 +118,7 @@ class RuleModel:
         changed = render(rules) != render(self.rules)
         if changed:
             self._set_rules(rules)
-        bad = [t for t in self.counts if not self.explains(t)]
+        bad = self.unexplained(self.counts)
         self.pending, self.pending_successes = len(bad), 0
         log.info("rule model fit %d: %d rules, %d of %d distinct transitions unexplained", self.fits, self.n_rules, self.pending, len(self.counts))
         return changed
@@ -127,7 +135,8 @@ class RuleModel:
         return p
 
     def predict_many(self, state: frozenset, subgoals: list) -> list:
-        """Predictions for several subgoals from one state, from one clingo grounding."""
+        """Predictions for several subgoals from one state: one batch of the simulator, whose one
+        grounding serves every node of a search (:func:`hilp.agents.explore.search`)."""
         todo = [g for g in subgoals if (state, g) not in self._cache]
         if todo:
             for g, p in zip(todo, self.simulator.simulate_batch([Query(state, g) for g in todo])):

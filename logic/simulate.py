@@ -47,6 +47,7 @@ _BRIDGED = {_EFF: "in_eff"}
 _WORLD = Const(0)  # the tagged rules' one world
 MAX_UNIVERSE = 20_000  # input atoms the type closure may add; beyond, only the atoms seen are grounded
 MAX_CACHE = 200_000  # answers kept per part before the cache starts again
+MAX_STATES = 20_000  # states (and next states) whose input facts are kept, by identity
 
 
 @dataclass(frozen=True)
@@ -182,32 +183,45 @@ class Simulator:
         if max(len(self._pre_answers), len(self._eff_answers)) + len(queries) > MAX_CACHE:
             self._pre_answers.clear()
             self._eff_answers.clear()
-        facts = [self._facts(q) for q in queries]
-        fresh = self._cover(queries, facts)
+        out: list = [None] * len(queries)
+        missing = []
         g = self._grounded
-        pre_answers, eff_answers = self._pre_answers, self._eff_answers
-        out = []
-        for i, (q, (state, rest, pre, eff)) in enumerate(zip(queries, facts)):
-            if i in fresh:
-                t0 = time.process_time()
-                out.append(self.simulate_fresh(q.state, q.subgoal, q.observed))
-                self._fresh_cost = 0.8 * self._fresh_cost + 0.2 * (time.process_time() - t0)
-                continue
-            pre_key = g.live(_PRE, pre)
-            subgoals = pre_answers.get(pre_key)
-            if subgoals is None:
-                subgoals = self._solve(pre_key, pre, None, None)
-            if q.subgoal not in subgoals:
-                out.append(Prediction(q.subgoal, False, state, subgoals))
-                continue
-            eff_key = g.live(_EFF, eff)
-            changes = eff_answers.get(eff_key)
-            if changes is None:
-                changes = self._solve(None, pre, eff_key, eff)
-            added, deleted = changes
-            nxt = (rest - deleted) | {q.subgoal} | (added - state)  # contract.next_state, changes computed once
-            out.append(Prediction(q.subgoal, True, nxt, subgoals, added - state, deleted & state))
+        # One pass, each query answered as soon as its facts are read (while they are in the CPU's
+        # caches); those with facts outside the grounded universe wait for _cover.
+        for i, q in enumerate(queries):
+            facts = self._facts(q)
+            if g is None or not (facts[2] <= g.universe[_PRE] and facts[3] <= g.universe[_EFF]):
+                missing.append(i)
+            else:
+                out[i] = self._answer(q, *facts)
+        if missing:
+            grounded = self._cover([queries[i] for i in missing])
+            for i in missing:
+                q = queries[i]
+                if grounded:
+                    out[i] = self._answer(q, *self._facts(q))
+                else:
+                    t0 = time.process_time()
+                    out[i] = self.simulate_fresh(q.state, q.subgoal, q.observed)
+                    self._fresh_cost = 0.8 * self._fresh_cost + 0.2 * (time.process_time() - t0)
         return out
+
+    def _answer(self, q: Query, state: frozenset, rest: frozenset, pre: frozenset, eff: frozenset) -> Prediction:
+        """A query over the grounded universe: cached answers, or one solve."""
+        g = self._grounded
+        pre_key = g.live(_PRE, pre)
+        subgoals = self._pre_answers.get(pre_key)
+        if subgoals is None:
+            subgoals = self._solve(pre_key, pre, None, None)
+        if q.subgoal not in subgoals:
+            return Prediction(q.subgoal, False, state, subgoals)
+        eff_key = g.live(_EFF, eff)
+        changes = self._eff_answers.get(eff_key)
+        if changes is None:
+            changes = self._solve(None, pre, eff_key, eff)
+        added, deleted = changes
+        nxt = (rest - deleted) | {q.subgoal} | (added - state)  # contract.next_state, changes computed once
+        return Prediction(q.subgoal, True, nxt, subgoals, added - state, deleted & state)
 
     def _facts(self, q: Query) -> tuple:
         """(state, state without subgoal atoms, precondition input facts, effect input facts) of a
@@ -216,7 +230,7 @@ class Simulator:
         state = q.state if isinstance(q.state, frozenset) else frozenset(q.state)
         known = self._states.get(id(state))
         if known is None or known[0] is not state:
-            if len(self._states) > MAX_CACHE:
+            if len(self._states) > MAX_STATES:
                 self._states.clear()
             sub = self._sub
             current = [a for a in state if a.pred == sub]
@@ -243,7 +257,7 @@ class Simulator:
         """The properties of S' that effect rule bodies read, as text (the part adds those not in S)."""
         found = self._observed.get(id(observed))
         if found is None or found[0] is not observed:
-            if len(self._observed) > MAX_CACHE:
+            if len(self._observed) > MAX_STATES:
                 self._observed.clear()
             eff_in = self._inputs[_EFF]
             found = self._observed[id(observed)] = (observed, frozenset([str(a) for a in observed if a.pred in eff_in and (a.pred, len(a.args)) in self._property_arity]))
@@ -271,28 +285,21 @@ class Simulator:
         changes = self._eff_answers[eff_key] = contract.effect_changes(derived, self.signature)
         return changes
 
-    def _cover(self, queries: Sequence[Query], facts: list) -> set:
-        """Make the grounding cover these queries' facts; the indices of those left to a fresh Control.
+    def _cover(self, missing: Sequence[Query]) -> bool:
+        """Ground again over a universe that covers these queries' facts, or leave them to a fresh
+        Control (False).
 
-        Facts outside the grounded universe call for a new grounding. It is made when the fresh
-        Controls spent since the last one would cost as much as it did (and always the first
-        time); until then such queries are answered fresh (:meth:`simulate_fresh`), at the cost
-        they always had. A stream of new states so pays at most about twice what it pays fresh.
+        A new grounding is made when the fresh Controls spent since the last one would cost as
+        much as it did (and always the first time); until then such queries are answered fresh
+        (:meth:`simulate_fresh`), at the cost they always had. A stream of new states so pays at
+        most about twice what it would pay fresh.
         """
-        g = self._grounded
-        if g is None:
-            missing = list(range(len(facts)))
-        else:
-            up, ue = g.universe[_PRE], g.universe[_EFF]
-            missing = [i for i, (_, _, pre, eff) in enumerate(facts) if not (pre <= up and eff <= ue)]
-        if not missing:
-            return set()
-        if g is not None and self._debt + len(missing) * self._fresh_cost < self._ground_cost:
+        if self._grounded is not None and self._debt + len(missing) * self._fresh_cost < self._ground_cost:
             self._debt += len(missing) * self._fresh_cost
-            self._pending.extend(queries[i] for i in missing)
-            return set(missing)
+            self._pending.extend(missing)
+            return False
         seen = {_PRE: set(self._universe[_PRE]), _EFF: set(self._universe[_EFF])}
-        for q in itertools.chain(self._pending, (queries[i] for i in missing)):
+        for q in itertools.chain(self._pending, missing):
             pre, eff = self._fact_atoms(q)
             seen[_PRE].update(pre)
             seen[_EFF].update(eff)
@@ -308,7 +315,7 @@ class Simulator:
         self._ground_cost = time.process_time() - t0
         self._debt, self._pending = 0.0, []
         self.groundings += 1
-        return set()
+        return True
 
     def _external(self, tag: str, a: Atom) -> Atom:
         if a.pred in self._heads[tag]:
