@@ -20,7 +20,7 @@ symbol (a cache): a model's atoms repeat from call to call.
 
 from __future__ import annotations
 
-from typing import Mapping, Optional
+from typing import Callable, Hashable, Mapping, Optional
 
 import clingo
 
@@ -37,10 +37,11 @@ class Grounded:
     (``pre(0,a)``); questions name inputs by key. The program must declare
     every one ``#external``, and each ground rule reads inputs of one tag only. The model's shown
     symbols come back as ``(tag, atom)`` pairs: a shown ``tag(W,a)`` gives ``(tag, a)``, the last
-    argument read as an atom (zero-arity names too).
+    argument read as an atom (zero-arity names too). ``rank`` orders inputs that anchor equally
+    many ground rules (lower first): inputs that are true in few questions make better anchors.
     """
 
-    def __init__(self, program: str, inputs: Mapping[str, Mapping[Atom, Atom]], *, origin: str = "<program>", scripts: bool = False):
+    def __init__(self, program: str, inputs: Mapping[str, Mapping[Hashable, Atom]], *, origin: str = "<program>", scripts: bool = False, rank: Optional[Callable[[Hashable], int]] = None):
         if scripts:
             asp._enable_python()
         logger = asp._Logger()
@@ -70,9 +71,9 @@ class Grounded:
         self._true: dict = {tag: frozenset() for tag in inputs}
         self._read: dict = {}
         self.solves = 0
-        self._index_rules(observer)
+        self._index_rules(observer, rank or (lambda key: 0))
 
-    def _index_rules(self, observer: "_Rules") -> None:
+    def _index_rules(self, observer: "_Rules", rank: Callable[[Hashable], int]) -> None:
         """Each ground rule with input literals, filed under its tag and its rarest positive input."""
         key_of = {lit: (tag, a) for tag, lits in self._literal.items() for a, lit in lits.items()}
         rules = []
@@ -91,10 +92,11 @@ class Grounded:
         self._unanchored: dict = {tag: [] for tag in self._literal}  # negated inputs only: always checked
         for i, (tag, pos, neg) in enumerate(rules):
             if pos:
-                anchor = min(pos, key=lambda a: (uses[tag, a], str(a)))  # str: not set order
+                anchor = min(pos, key=lambda a: (uses[tag, a], rank(a), str(a)))  # str: not set order
                 self._by_input[tag].setdefault(anchor, []).append((i, pos, neg))
             else:
                 self._unanchored[tag].append((i, pos, neg))
+        self._anchors = {tag: frozenset(index) for tag, index in self._by_input.items()}
         self.exact_live = not observer.other  # only normal rules were written: live() is a sound key
 
     def live(self, tag: str, true: frozenset) -> frozenset:
@@ -104,8 +106,8 @@ class Grounded:
         """
         out = []
         by_input = self._by_input[tag]
-        for a in true:
-            for i, pos, neg in by_input.get(a, ()):
+        for a in true & self._anchors[tag]:
+            for i, pos, neg in by_input[a]:
                 if true.issuperset(pos) and true.isdisjoint(neg):
                     out.append(i)
         for i, _, neg in self._unanchored[tag]:

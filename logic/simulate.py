@@ -307,7 +307,11 @@ class Simulator:
         universe = self._universe = self._closure(seen)
         inputs = {tag: {str(a): self._external(tag, a) for a in _ordered(universe[tag])} for tag in (_PRE, _EFF)}
         program = self._program + encode.externals(x for tag in (_PRE, _EFF) for x in inputs[tag].values())
-        self._grounded = Grounded(program, inputs, origin=self.rules.path, scripts=bool(self.rules.scripts))
+        properties = frozenset(p.name for p in self.signature.properties)
+        # anchor ground rules on the inputs true in fewest questions: cur_act, the subgoal and
+        # events (a few per state) before properties (a world's map, all true at once)
+        rank = lambda text: int(text.partition("(")[0] in properties)  # noqa: E731
+        self._grounded = Grounded(program, inputs, origin=self.rules.path, scripts=bool(self.rules.scripts), rank=rank)
         if not self._grounded.exact_live:  # pragma: no cover - the contract's rules are normal rules
             raise AssertionError("a rule file grounded to rules other than normal rules")
         self._pre_answers.clear()  # rule numbers are this grounding's
