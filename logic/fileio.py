@@ -119,15 +119,15 @@ def decode(data: bytes, path: str, first_line: int = 1) -> str:
         raise InputError(Where(path, line, column), f"not UTF-8 text (byte 0x{data[err.start]:02x})") from None
 
 
-def read_text(path: Union[str, Path], what: str) -> str:
-    """A whole text input (rule file, signature, facts, map, layout), at most ``text_bytes`` long."""
+def read_text(path: Union[str, Path], what: str, bound: str = "text_bytes") -> str:
+    """A whole text input (rule file, signature, facts, map, layout), at most ``bound`` bytes long."""
     path = Path(path)
-    cap = limits.current().text_bytes
+    cap = getattr(limits.current(), bound)
     try:
         with path.open("rb") as handle:
             data = handle.read(cap + 1)
     except OSError as err:
         raise InputError(str(path), f"cannot read {what}: {err.strerror}") from None
     if len(data) > cap:
-        limits.check("text_bytes", len(data), str(path), f"the size of this {what} in bytes (at least)")
+        limits.check(bound, len(data), str(path), f"the size of this {what} in bytes", at_least=True)
     return decode(data, str(path))

@@ -27,7 +27,8 @@ class Limits:
     rule_body: int = 10  # most body literals in one rule of a loaded rule file
     horizon: int = 100  # most steps `hilp plan --horizon` may search
     depth: int = 64  # deepest nesting of parentheses in any ASP text or atom
-    text_bytes: int = 8 * 2**20  # largest rule file, signature or facts file
+    text_bytes: int = 16 * 2**20  # largest rule file, signature, facts file, map, layout or checkpoint.json
+    statements: int = 50_000  # most statements in one rule file, signature or facts text
     line_bytes: int = 2**20  # longest line of a transition log
     atoms: int = 100_000  # most atoms in one state of a log or a --state
     memory_mb: int = 8192  # address space of a command that grounds, in MiB (0: no limit)
@@ -76,8 +77,10 @@ def from_flags(specs: Iterable[str], base: Limits = Limits()) -> Limits:
     return replace(base, **changes)
 
 
-def check(name: str, value: int, where: Where | str, what: str) -> None:
-    """An error if ``value`` exceeds the bound ``name``; ``what`` says what was measured."""
+def check(name: str, value: int, where: Where | str, what: str, *, at_least: bool = False) -> None:
+    """An error if ``value`` exceeds the bound ``name``; ``what`` says what was measured, and
+    ``at_least`` that ``value`` is only a lower bound (reading stopped there)."""
     bound = getattr(_current, name)
     if value > bound:
-        raise LimitError(where, f"{what} is {value}, over the limit {name}={bound} (raise it with --limit {name}={value})")
+        measured = f"{what} is at least {value}" if at_least else f"{what} is {value}"
+        raise LimitError(where, f"{measured}, over the limit {name}={bound} (raise it with --limit {name}={'N' if at_least else value})")

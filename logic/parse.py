@@ -12,13 +12,13 @@ from __future__ import annotations
 import functools
 import re
 from dataclasses import dataclass, field
-from typing import Optional
+from typing import Callable, Optional
 
 import clingo
 import clingo.ast as ast
 
 from . import limits
-from .errors import InputError, UnsafeInputError, Where
+from .errors import HilpError, InputError, UnsafeInputError, Where
 from .terms import Atom, Clause, Comparison, Const, Literal, Term, Var, as_atom
 
 _OPS = {
@@ -163,24 +163,48 @@ def check_atom_text(text: str, where: Where | str) -> None:
         raise InputError(w, f"in atom {text[:80]!r}: {err.message}" + (f" (column {err.where.column})" if err.where.column else ""))
 
 
-def parse_statements(text: str, path: str, *, allow_scripts: bool = False) -> list[ast.AST]:
-    """clingo's parse of ``text`` as a list of statements; syntax errors name path:line:col.
+def parse_statements(text: str, path: str, *, allow_scripts: bool = False, on_statement: Optional[Callable[[ast.AST], None]] = None) -> list[ast.AST]:
+    """clingo's parse of ``text`` as a list of statements (or, with ``on_statement``, each handed
+    to it as clingo reads it, so that a refusal stops the parse there); syntax errors name path:line:col.
 
     :func:`scan` runs first, so clingo never opens an ``#include``d file unless scripts are
     allowed; as a second guard, a statement whose location is not the text itself is refused.
+    More statements than the ``statements`` limit stop the parse.
     """
     scan(text, path, allow_scripts=allow_scripts)
     messages: list[str] = []
     statements: list[ast.AST] = []
+    cap = limits.current().statements
+    count = [0]
+
+    refused: list[HilpError] = []
+
+    def take(stm: ast.AST) -> None:
+        try:
+            check(stm)
+        except HilpError as err:  # clingo re-raises a callback's error as type(err)(err): carry ours past it
+            refused.append(err)
+            raise _Stop() from None
+
+    def check(stm: ast.AST) -> None:
+        if not allow_scripts and stm.location.begin.filename != "<string>":
+            raise UnsafeInputError(Where(path), f"a statement read from {stm.location.begin.filename}: #include is refused (pass --allow-scripts to allow it)")
+        count[0] += stm.ast_type != _COMMENT
+        if count[0] > cap:
+            limits.check("statements", count[0], _where(path, stm.location), "the number of statements", at_least=True)
+        (on_statement or statements.append)(stm)
+
     try:
-        ast.parse_string(text, statements.append, logger=lambda _code, msg: messages.append(msg), message_limit=1)
+        ast.parse_string(text, take, logger=lambda _code, msg: messages.append(msg), message_limit=1)
+    except _Stop:
+        raise refused[0] from None
     except RuntimeError:
         raise _clingo_error(messages, path) from None
-    if not allow_scripts:
-        for stm in statements:
-            if stm.location.begin.filename != "<string>":
-                raise UnsafeInputError(Where(path), f"a statement read from {stm.location.begin.filename}: #include is refused (pass --allow-scripts to allow it)")
     return statements
+
+
+class _Stop(Exception):
+    """Ends clingo's parse from inside the statement callback."""
 
 
 def _clingo_error(messages: list[str], path: str) -> InputError:
@@ -218,8 +242,7 @@ def parse_program(text: str, path: str = "<input>", *, allow_scripts: bool = Fal
             return
         raise InputError(_where(path, stm.location), f"unsupported statement in a rule file: {stm}")
 
-    for stm in parse_statements(text, path, allow_scripts=allow_scripts):
-        on_statement(stm)
+    parse_statements(text, path, allow_scripts=allow_scripts, on_statement=on_statement)
     return result
 
 

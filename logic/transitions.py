@@ -143,7 +143,7 @@ def iter_log(path: Union[str, Path], signature: Signature) -> Iterator[Transitio
                 return
             number += 1
             if len(raw) > cap and not raw.endswith(b"\n"):
-                limits.check("line_bytes", len(raw), Where(str(path), number), "the length of this line in bytes (at least)")
+                limits.check("line_bytes", len(raw), Where(str(path), number), "the length of this line in bytes", at_least=True)
             line = decode(raw, str(path), number)
             if not line.strip():
                 continue

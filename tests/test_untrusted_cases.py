@@ -116,7 +116,7 @@ def test_broken_logs_are_one_error_line(cli, tmp_path, line, fragment):
 
 def test_an_overlong_log_line_meets_the_line_bound(cli, tmp_path):
     log = write(tmp_path, "log.jsonl", log_line(env="x" * 5000) + "\n")
-    assert "log.jsonl:1: the length of this line in bytes (at least) is 1001, over the limit line_bytes=1000" in bad(cli, "check", REF, log, "--limit", "line_bytes=1000")
+    assert "log.jsonl:1: the length of this line in bytes is at least 1001, over the limit line_bytes=1000 (raise it with --limit line_bytes=N)" in bad(cli, "check", REF, log, "--limit", "line_bytes=1000")
     assert cli("check", REF, log)[0] == 0
 
 
@@ -145,3 +145,10 @@ def test_script_in_a_signature_is_one_short_line(cli, tmp_path):
 
 def test_unknown_limit_is_one_line(cli):
     assert "--limit takes NAME=N" in bad(cli, "check", REF, LOG, "--limit", "everything=1")
+
+
+def test_a_rule_file_of_too_many_statements_stops_at_the_bound(cli, tmp_path):
+    rules = write(tmp_path, "r.lp", "#program effect.\n" + "% why\nvisited(X) :- reach_room(X).\n" * 30)
+    err = bad(cli, "check", rules, LOG, "--signature", SIG, "--limit", "statements=20")
+    assert "r.lp:39:1: the number of statements is at least 21, over the limit statements=20 (raise it with --limit statements=N)" in err
+    assert cli("check", rules, LOG, "--signature", SIG)[0] == 0
