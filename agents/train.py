@@ -54,12 +54,28 @@ class TrainConfig:
     episodes: int = 100  # real episodes to train for (model episodes come on top)
     seed: int = 0  # seed of every random choice: the same seed gives the same run
     curve_every: int = 10  # real episodes between redraws of curve.png
+    from_run: Optional[str] = None  # a finished run whose rules, options and subtask statistics this one starts from
 
 
 def make_agent(cfg: TrainConfig, agent_cfg: AgentConfig, ilp_cfg=None, rules_path: Optional[str] = None, domain_settings=None, sdrl_cfg=None):
-    """The agent ``cfg.agent`` on a fresh domain ``cfg.env`` (world ``cfg.world``, ``domain_settings``)."""
+    """The agent ``cfg.agent`` on a fresh domain ``cfg.env`` (world ``cfg.world``, ``domain_settings``),
+    started from ``rules_path`` (rules only) or from the run ``cfg.from_run`` (rules, options and
+    subtask statistics)."""
+    agent = _new_agent(cfg, agent_cfg, ilp_cfg, rules_path, domain_settings, sdrl_cfg)
+    if cfg.from_run is not None:
+        transfer_from(agent, Path(cfg.from_run))
+    return agent
+
+
+def _new_agent(cfg: TrainConfig, agent_cfg: AgentConfig, ilp_cfg, rules_path, domain_settings, sdrl_cfg):
     from .domain import make
 
+    if cfg.from_run is not None:
+        if rules_path is not None:
+            raise InputError("--from", "takes the run's rules itself; give --from RUN or --rules FILE, not both")
+        run_rules = Path(cfg.from_run) / "rules.lp"
+        if cfg.agent == "ilp" and run_rules.is_file():
+            rules_path = str(run_rules)
     domain = make(cfg.env, cfg.world, domain_settings)
     rules = None
     if rules_path is not None:
@@ -124,29 +140,13 @@ class Run:
         for stray in self.out.glob(".*.tmp"):
             if stray.is_file() and not stray.is_symlink():
                 stray.unlink(missing_ok=True)
-        from hilp.logic.fileio import read_text
-
-        try:
-            state = json.loads(read_text(ck, "checkpoint"))
-        except (json.JSONDecodeError, RecursionError) as err:
-            raise InputError(str(ck), f"not a checkpoint (invalid JSON: {getattr(err, 'msg', 'nested too deeply')}); start afresh in another --out") from None
-        _check_schema(state, CHECKPOINT_SCHEMA, str(ck), "")
+        state, tensors = read_checkpoint(self.out)
         saved = state["config"]
         if "world" not in saved:  # checkpoints written before --world named it "map"
             saved["world"] = saved.get("map")
         for key in ("env", "world", "agent", "seed"):
             if saved.get(key) != getattr(self.cfg, key):
                 raise HilpError(f"{ck}: the run was started with --{key} {saved.get(key)}, not {getattr(self.cfg, key)}")
-        name = state["tensors"]
-        if not _TENSORS.fullmatch(name):
-            raise InputError(str(ck), f"'tensors' names {name!r}; a checkpoint's tensors are a checkpoint-<n>.pt file in the run folder")
-        path = self.out / name
-        if path.is_symlink() or not path.is_file():
-            raise InputError(str(ck), f"its tensor file {path} is missing (or not a regular file)")
-        try:
-            tensors = torch.load(path, weights_only=True)
-        except Exception as err:  # torch raises many kinds on a truncated or foreign file
-            raise InputError(str(path), f"cannot load the checkpoint's tensors ({type(err).__name__}: {_first_line(err)})") from None
         try:
             self.agent.load(tensors, state["agent"])
         except (KeyError, IndexError, TypeError, ValueError, AttributeError, RuntimeError) as err:
@@ -221,6 +221,48 @@ class Run:
 
 
 # What checkpoint.json holds (keys and JSON types); the agent's own part is checked by agent.load.
+def read_checkpoint(out: Path) -> tuple:
+    """(state, tensors) of the checkpoint in run folder ``out``: ``checkpoint.json`` checked against
+    :data:`CHECKPOINT_SCHEMA`, its tensors a ``checkpoint-<n>.pt`` in the folder, loaded with
+    ``weights_only=True``. Any fault is one :class:`InputError` naming the file."""
+    from hilp.logic.fileio import read_text
+
+    ck = Path(out) / "checkpoint.json"
+    if not ck.is_file():
+        raise InputError(str(ck), "no checkpoint here: not a hilp train run folder (or the run wrote no episode yet)")
+    try:
+        state = json.loads(read_text(ck, "checkpoint"))
+    except (json.JSONDecodeError, RecursionError) as err:
+        raise InputError(str(ck), f"not a checkpoint (invalid JSON: {getattr(err, 'msg', 'nested too deeply')}); start afresh in another --out") from None
+    _check_schema(state, CHECKPOINT_SCHEMA, str(ck), "")
+    name = state["tensors"]
+    if not _TENSORS.fullmatch(name):
+        raise InputError(str(ck), f"'tensors' names {name!r}; a checkpoint's tensors are a checkpoint-<n>.pt file in the run folder")
+    path = Path(out) / name
+    if path.is_symlink() or not path.is_file():
+        raise InputError(str(ck), f"its tensor file {path} is missing (or not a regular file)")
+    try:
+        tensors = torch.load(path, weights_only=True)
+    except Exception as err:  # torch raises many kinds on a truncated or foreign file
+        raise InputError(str(path), f"cannot load the checkpoint's tensors ({type(err).__name__}: {_first_line(err)})") from None
+    return state, tensors
+
+
+def transfer_from(agent, run: Path) -> None:
+    """Start ``agent`` from a finished run (``hilp train --from RUN``): its options (weights,
+    optimiser, replay, schedule) and its subtask statistics t, n, R of eq. (2). The high-level Q
+    table, the map knowledge and the env steps stay the new run's own; the ilp agent's rules come
+    from RUN/rules.lp through :func:`make_agent`."""
+    state, tensors = read_checkpoint(run)
+    if state["config"].get("env") != agent.domain.name:
+        raise InputError(str(run), f"the run trained on --env {state['config'].get('env')}, not {agent.domain.name}: its options do not fit")
+    try:
+        agent.option.load_state_dict(tensors["option"])
+        agent.table.load_json(state["agent"]["table"])
+    except (KeyError, IndexError, TypeError, ValueError, RuntimeError) as err:
+        raise InputError(str(run), f"its options do not fit this agent ({type(err).__name__}: {_first_line(err)})") from None
+
+
 CHECKPOINT_SCHEMA = {
     "config": {"env": str, "agent": str, "seed": int},
     "tensors": str,

@@ -22,7 +22,8 @@ agents:
 examples:
   hilp train --env room --world train --agent ilp --episodes 100 --out runs/ilp
   hilp train --env room --world train --agent hdqn --episodes 300 --seed 1 --out runs/hdqn
-  hilp train --env room --world test1 --agent ilp --rules runs/ilp/rules.lp --out runs/transfer
+  hilp train --env room --world test1 --agent ilp --rules runs/ilp/rules.lp --out runs/rules-only
+  hilp train --env room --world test1 --agent ilp --from runs/ilp --out runs/transfer
   hilp train --env room --world train --agent ilp --episodes 300 --out runs/ilp --resume
   hilp train --env robot_nav --layout train --agent hdqn --pretrain 120000 --robot-nav-ppo-lr 1e-3 --out runs/nav
 
@@ -45,7 +46,8 @@ def add_arguments(p) -> None:
     p.add_argument("--episodes", type=int, default=100, metavar="N", help="real episodes; model episodes come on top (default 100)")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (default 0)")
     p.add_argument("--out", "-o", required=True, metavar="DIR", help="output folder")
-    p.add_argument("--rules", metavar="FILE", help="start the ilp agent from this rule file (transfer, or rules edited by hand)")
+    p.add_argument("--rules", metavar="FILE", help="transfer of rules only: start the ilp agent from this rule file (a run's rules.lp, or rules edited by hand)")
+    p.add_argument("--from", dest="from_run", metavar="RUN", help="transfer of rules, options and subtask statistics: start from the finished run in folder RUN (same --env; the ilp agent takes RUN/rules.lp)")
     p.add_argument("--resume", action="store_true", help="continue the run in DIR from its last checkpoint")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     add_config_arguments(p, AgentConfig, "", "hierarchy")
@@ -94,7 +96,7 @@ def run(args) -> int:
             name = Path(given).name
             if name in ("rules.lp", "transitions.jsonl", "metrics.csv", "checkpoint.json", "curve.png") or name.startswith("checkpoint-"):
                 raise OutputError(f"{given}: is an input, and the run in {args.out} writes its {name}; choose another --out")
-    cfg = TrainConfig(env=args.env, world=world, agent=args.agent, episodes=args.episodes, seed=args.seed)
+    cfg = TrainConfig(env=args.env, world=world, agent=args.agent, episodes=args.episodes, seed=args.seed, from_run=args.from_run)
     agent_cfg = config_from_arguments(args, AgentConfig, "")
     ilp_cfg = config_from_arguments(args, ILPConfig, "ilp")
     sdrl_cfg = config_from_arguments(args, SDRLConfig, "sdrl")

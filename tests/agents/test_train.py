@@ -116,3 +116,24 @@ def test_same_seed_same_files_whatever_the_hash_seed(agent, locked_map, tmp_path
                            (out / "rules.lp").read_text() if agent == "ilp" else None)
     assert runs["5"] == runs["6"]
     assert runs["5"][1]
+
+
+def test_from_run_starts_with_its_options_rules_and_subtask_statistics(locked_map, open_map, tmp_path):
+    import torch
+
+    src = tmp_path / "src"
+    assert main(["train", "--map", open_map, "--agent", "ilp", "--episodes", "6", "--out", str(src), *FAST]) == 0
+    state = json.loads((src / "checkpoint.json").read_text())
+    from hilp.agents.hierarchy import AgentConfig
+    from hilp.agents.train import TrainConfig, make_agent
+
+    agent = make_agent(TrainConfig(world=locked_map, agent="ilp", from_run=str(src)), AgentConfig(trials=2, t_max=6))
+    saved = torch.load(src / state["tensors"], weights_only=True)["option"]
+    assert all(torch.equal(v, agent.option.state_dict()["q"][k]) for k, v in saved["q"].items())
+    assert agent.table.to_json() == state["agent"]["table"] and agent.real_episodes == 0 and agent.env_steps == 0
+    clauses = lambda text: [line for line in text.splitlines() if line and not line.startswith("%")]  # noqa: E731
+    assert agent.n_rules > 0 and clauses(agent.rules_text()) == clauses((src / "rules.lp").read_text())
+    out = tmp_path / "dst"
+    assert main(["train", "--map", open_map, "--agent", "hdqn", "--episodes", "2", "--from", str(src), "--out", str(out), *FAST]) == 0
+    assert main(["train", "--map", open_map, "--agent", "ilp", "--episodes", "1", "--from", str(src), "--rules", str(src / "rules.lp"), "--out", str(tmp_path / "x"), *FAST]) == 2
+    assert main(["train", "--map", open_map, "--agent", "ilp", "--episodes", "1", "--from", str(tmp_path), "--out", str(tmp_path / "y"), *FAST]) == 2
