@@ -3,7 +3,7 @@
 
 import clingo.ast as ast
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from hilp.logic import limits
@@ -142,3 +142,22 @@ def test_a_statement_from_another_file_is_refused_even_past_the_scanner(included
     monkeypatch.setattr(parse, "scan", lambda *a, **k: None)  # as if the scanner missed it
     with pytest.raises(UnsafeInputError, match=r"t.lp: a statement read from .*other.lp: #include is refused"):
         parse.parse_program(f'#program p.\n#include "{included}".\n', "t.lp")
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, 2**40), st.sampled_from(["{:d}", "0x{:x}", "0x{:X}", "0b{:b}"]))
+@example(2**31 - 1, "{:d}")
+@example(2**31, "{:d}")
+@example(2**32 + 2, "{:d}")
+@example(2**32, "0x{:x}")
+def test_scanner_refuses_exactly_the_numbers_clingo_would_wrap(n, form):
+    text = f"p({form.format(n)})."
+    statements: list = []
+    ast.parse_string(text, statements.append)
+    read = statements[-1].head.atom.symbol.arguments[0].symbol.number
+    try:
+        scan(text, "t.lp")
+        refused = False
+    except InputError:
+        refused = True
+    assert refused == (read != n), (text, read)
