@@ -1,6 +1,6 @@
 """Simulated transitions per second with the reference rules, beside a fresh clingo Control per query.
 
-    .venv/bin/python benchmarks/simulate.py [--queries N] [--single N] [--plans N] [--domains room robot_nav]
+    .venv/bin/python benchmarks/simulate.py [--queries N] [--nav-queries N] [--single N] [--plans N] [--domains room robot_nav]
 
 Queries are transitions recorded in each domain's worlds (room: train, test1, test2; robot_nav:
 train, test1, test2). Two sets: *distinct* (no two queries give the parts the same facts) and *as
@@ -110,14 +110,15 @@ def bench_plans(n: int) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--queries", type=int, default=20_000, help="queries per set (default 20000)")
+    ap.add_argument("--queries", type=int, default=20_000, help="queries per set in the room domain (default 20000)")
+    ap.add_argument("--nav-queries", type=int, default=5_000, help="queries per set in robot_nav (default 5000: its worlds record slowly)")
     ap.add_argument("--single", type=int, default=500, help="queries for the fresh-Control baseline (default 500)")
     ap.add_argument("--plans", type=int, default=200, help="states to plan from (default 200)")
     ap.add_argument("--domains", nargs="+", default=sorted(WORLDS), choices=sorted(WORLDS))
     args = ap.parse_args()
     print(f"load average at start: {' '.join(f'{x:.2f}' for x in os.getloadavg())} ({os.cpu_count()} CPUs)")
     for domain in args.domains:
-        bench_domain(domain, args.queries, args.single)
+        bench_domain(domain, args.nav_queries if domain == "robot_nav" else args.queries, args.single)
     bench_plans(args.plans)
     print(f"\nload average at end: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
