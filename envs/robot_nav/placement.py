@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hilp.logic.errors import InputError
+
 from .layout import Layout
 from .routes import START_STEPS, STEP_LENGTH, Planner
 
@@ -45,7 +47,7 @@ def in_band(steps: float, budget: int) -> bool:
 
 
 def place(layout: Layout, rng: np.random.Generator, budget: int) -> Placement:
-    """Draw a placement for ``layout``; raises RuntimeError if the arena cannot hold one."""
+    """Draw a placement for ``layout``; an :class:`InputError` (the layout's fault) if the arena cannot hold one."""
     for _ in range(MAX_DRAWS):
         drawn = _draw(layout, rng, budget)
         if drawn is None:
@@ -56,9 +58,10 @@ def place(layout: Layout, rng: np.random.Generator, budget: int) -> Placement:
         if not any(in_band(n, budget) for n in steps.values()):
             heading = float(rng.uniform(-math.pi, math.pi))
             return Placement(centres, start, heading, planner, steps)
-    raise RuntimeError(
-        f"layout {layout.name!r}: no placement of {len(layout.circles)} circles in a "
-        f"{layout.width:g} x {layout.height:g} arena after {MAX_DRAWS} draws; enlarge the arena or lower min_spacing"
+    raise InputError(
+        f"layout {layout.name!r}",
+        f"no placement of {len(layout.circles)} circles in a {layout.width:g} x {layout.height:g} arena "
+        f"after {MAX_DRAWS} draws; enlarge the arena or lower min_spacing",
     )
 
 

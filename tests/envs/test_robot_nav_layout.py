@@ -84,10 +84,16 @@ def test_cli_reports_a_bad_layout_with_exit_code_2(tmp_path, capsys):
     assert "purple" in capsys.readouterr().err
 
 
-def test_too_crowded_arena_is_refused(tmp_path):
-    lay = load_layout(str(write(tmp_path, {"arena": [3, 3], "circles": ["red"] * 6})))
-    with pytest.raises(RuntimeError, match="no placement"):
+def test_too_crowded_arena_is_refused(tmp_path, capsys):
+    path = str(write(tmp_path, {"arena": [3, 3], "circles": ["red"] * 6}))
+    lay = load_layout(path)
+    with pytest.raises(InputError, match="no placement"):
         place(lay, np.random.default_rng(0), 300)
+    from hilp.cli import main
+
+    assert main(["record", "--env", "robot_nav", "--world", path, "--episodes", "1", "-o", str(tmp_path / "log.jsonl")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no placement" in err[0] and not (tmp_path / "log.jsonl").exists()
 
 
 @pytest.mark.parametrize("name", ["train", "test1", "test2"])

@@ -122,6 +122,28 @@ def test_failed_attempt_restores_the_world():
     out = attempt(domain, subgoal, domain.oracle(), 2, domain.budget, np.random.default_rng(0))
     assert domain.budget == env.option_budget == 300
     assert not out.transition.success and out.transition.next_state == out.transition.state
+    # the oracle drives into yellow, which does not count before red: blocked, so no second trial
+    assert out.outcomes == (False,) and out.trials[0].blocked and 0 < out.transition.steps < 300
+    assert (env.body.snapshot(), env.symbolic_state()) == before
+
+
+def test_failed_attempt_without_a_block_runs_every_trial_for_the_whole_budget():
+    domain = make("robot_nav", "train")
+    domain.reset(seed=0)
+    env = domain.u
+    before = (env.body.snapshot(), env.symbolic_state())
+
+    class Parked:
+        reads_input = False
+
+        def begin(self, subgoal, x):
+            return True
+
+        def act(self, x, rng, explore, epsilon):
+            return np.zeros(2, dtype=np.float32)
+
+    out = attempt(domain, labels.subgoal(circle_of(env, "red")), Parked(), 2, domain.budget, np.random.default_rng(0))
+    assert not out.transition.success and out.transition.next_state == out.transition.state
     assert out.transition.steps == 2 * 300 and out.outcomes == (False, False)
     assert (env.body.snapshot(), env.symbolic_state()) == before
 
