@@ -89,8 +89,6 @@ def test_too_crowded_arena_is_refused(tmp_path, capsys):
     lay = load_layout(path)
     with pytest.raises(InputError, match="no placement"):
         place(lay, np.random.default_rng(0), 300)
-    from hilp.cli import main
-
     assert main(["record", "--env", "robot_nav", "--world", path, "--episodes", "1", "-o", str(tmp_path / "log.jsonl")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "no placement" in err[0] and not (tmp_path / "log.jsonl").exists()
