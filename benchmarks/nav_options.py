@@ -21,7 +21,7 @@ with other jobs; evaluation: 30 episodes, deterministic policy):
 | train, success over all pairs at 200k | 0.73 (49 trials) | 0.36 (44 trials) |
 | test1 / test2, success on connect pairs, no retraining | 1.00 / 1.00 | 0.39 / 0.24 (by colour) |
 | mean steps of a success at 200k | 160 | 206 |
-| training env steps/s | about 1,300 | about 950 |
+| training env steps/s (torch minibatch epochs, before ``agents/ppo_numpy.py``) | about 1,300 | about 950 |
 
 A second run of the shared option (``--mode shared --seed 1 --steps 140000 --every 35000``):
 0.57 on connect pairs at 35k steps, 1.00 from 70k on; test1 / test2 1.00 / 1.00 on connect pairs.
