@@ -23,7 +23,6 @@ minibatch of 16 is too small to normalise within), tanh hidden units, value loss
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Callable, Optional
 
 import numpy as np

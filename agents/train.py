@@ -160,7 +160,8 @@ class Run:
     def _write_rules(self) -> None:
         text = self.agent.rules_text()
         if text is not None:
-            header = f"% Rules learned by hilp train --agent {self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}, after {self.agent.real_episodes} real episodes.\n"
+            header = (f"% Rules learned by hilp train --agent {self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}, after {self.agent.real_episodes} real episodes.\n"
+                      f"% signature: {self.cfg.env}\n")
             atomic_write_text(self.out / "rules.lp", header + text)
 
     def _checkpoint(self) -> None:

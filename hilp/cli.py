@@ -33,6 +33,7 @@ def build_parser(only: Optional[str] = None) -> argparse.ArgumentParser:
     ``hilp record`` never imports torch."""
     parser = argparse.ArgumentParser(
         prog="hilp",
+        allow_abbrev=False,
         description=(
             "Interpretable model-based hierarchical RL: learn symbolic transition rules (clingo .lp "
             "files) from transition logs, check and simulate them, and train agents that use them."
@@ -43,9 +44,11 @@ def build_parser(only: Optional[str] = None) -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"hilp {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true", help="log progress details on stderr")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", title="commands")
+    commands = parser.commands = {}  # name -> its parser, for errors in the command's own usage
     for name in command_names():
         module = importlib.import_module(f"hilp.commands.{name}")
-        p = sub.add_parser(name, help=module.HELP, description=module.DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
+        p = sub.add_parser(name, help=module.HELP, description=module.DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter, allow_abbrev=False)
+        commands[name] = p
         if only is None or name == only:
             module.add_arguments(p)
             p.add_argument("--limit", action="append", default=[], metavar="NAME=N", help=_LIMIT_HELP)
@@ -66,8 +69,12 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
 
     own_process = argv is None
     argv = list(sys.argv[1:] if argv is None else argv)
-    parser = build_parser(next((a for a in argv if not a.startswith("-")), None))
-    args = parser.parse_args(argv)
+    # Build only the named command's arguments ("": none, for --help and --version): a command
+    # imports what it needs and nothing more.
+    parser = build_parser(next((a for a in argv if not a.startswith("-")), ""))
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:
+        (parser.commands.get(args.command) or parser).error(f"unrecognized arguments: {' '.join(unknown)}")
     if args.command is None:
         parser.print_help()
         return 2
@@ -78,7 +85,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         if own_process and args.command in GROUNDING:
             _bound_time(args.command, limits.current().seconds)  # its thread first: it needs memory to start
             _bound_memory(limits.current().memory_mb)
-        return int(args._run(args) or 0)
+        code = int(args._run(args) or 0)
+        sys.stdout.flush()  # here, not at exit, so that a closed pipe is caught below
+        return code
     except HilpError as err:
         print(f"hilp {args.command}: error: {_one_line(str(err))}", file=sys.stderr)
         return 2
@@ -92,6 +101,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except KeyboardInterrupt:
         print(f"hilp {args.command}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader went away (hilp check ... | head -1): stop quietly
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     finally:
         limits.configure(before)
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable, Optional, Union
+from typing import Iterable, Union
 
 from . import limits
 from .errors import InputError, Where
@@ -167,13 +167,3 @@ def write_rules(path: Union[str, Path], rules: RuleFile, header: str = "") -> No
 
 def clauses_text(clauses: Iterable[Clause]) -> str:
     return "\n".join(str(Clause(c.head, c.body)) for c in clauses)
-
-
-def default_signature_path(rules_path: Union[str, Path], given: Optional[Union[str, Path]] = None) -> Path:
-    """``--signature`` if given, else ``signature.lp`` beside the rule file; an error if neither exists."""
-    if given is not None:
-        return Path(given)
-    beside = Path(rules_path).with_name("signature.lp")
-    if beside.is_file():
-        return beside
-    raise InputError(str(rules_path), f"no signature: pass --signature SIG, or put signature.lp beside the rule file ({beside} does not exist)")

@@ -161,3 +161,54 @@ def test_simulate_rejects_state_without_subgoal_atom(cli):
 
 def test_simulate_rejects_non_ground_facts(cli):
     assert "expected ground facts" in bad(cli, "simulate", REF, "--state", "reach_room(X) :- connect(X,Y).", "--subgoal", "reach_room(2)")
+
+
+def test_signature_travels_with_induced_and_trained_rules(cli, tmp_path):
+    learned = tmp_path / "learned.lp"
+    example = str(shipped("room", "example.jsonl"))
+    rc, _, err = cli("induce", example, "--signature", "room", "-o", str(learned), "--quiet")
+    assert rc == 0, err
+    assert "% signature: " in learned.read_text()
+    rc, out, err = cli("check", str(learned), example)
+    assert rc == 0 and "precondition accuracy: 1.0000" in out, err
+    rc, _, err = cli("check", str(learned), example, "--signature", "robot_nav")  # the wrong domain's signature
+    assert rc == 2 and err.count("\n") == 1
+    rc, _, err = cli("check", str(learned), example, "--signature", "no_such_domain")
+    assert rc == 2 and "neither a signature file nor a registered domain" in err
+
+
+def test_cli_rough_edges(cli, capsys):
+    ref = str(shipped("room", "reference.lp"))
+    example = str(shipped("room", "example.jsonl"))
+    rc, out, _ = cli("simulate", ref, "--state", "reach_room(1). connect(1,2). connect(2,1).", "--subgoal", "reach_room(2).")
+    assert rc == 0 and "reach_room(2)" in out  # a trailing period, as --goal and ASP facts have it
+    rc, _, err = cli("check", example, ref)
+    assert rc == 2 and "the order is hilp check RULES LOG" in err
+    with pytest.raises(SystemExit) as stop:
+        main(["check", ref, example, "--sig", "x"])  # no abbreviations of long options
+    assert stop.value.code == 2
+    usage = capsys.readouterr().err
+    assert usage.startswith("usage: hilp check") and "unrecognized arguments: --sig" in usage
+
+
+def test_version_and_help_import_no_torch():
+    import subprocess
+    import sys
+
+    code = "import sys; from hilp.cli import main\ntry: main(['--version'])\nexcept SystemExit: pass\nprint('torch' in sys.modules)"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.stdout.split()[-1] == "False" and done.stdout.startswith("hilp "), done.stderr
+
+
+def test_a_closed_pipe_ends_quietly(cli, tmp_path):
+    import subprocess
+    import sys
+
+    log, empty = tmp_path / "log.jsonl", tmp_path / "empty.lp"
+    assert cli("record", "--env", "room", "--world", "train", "--episodes", "40", "-o", str(log))[0] == 0
+    empty.write_text("#program precondition.\n#program effect.\n")
+    sig = shipped("room", "signature.lp")
+    # every success is a mistake: far more output than a pipe buffer holds, so head closes it early
+    cmd = f"{sys.executable} -m hilp check {empty} {log} --signature {sig} --show 100000 | head -1"
+    done = subprocess.run(cmd, shell=True, capture_output=True, text=True)
+    assert done.stdout.startswith("rules: ") and done.stderr == ""

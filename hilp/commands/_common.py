@@ -8,7 +8,7 @@ from typing import Optional
 
 from hilp.logic.errors import HilpError, InputError
 from hilp.logic.parse import parse_program
-from hilp.logic.rulefile import RuleFile, default_signature_path, load_rules
+from hilp.logic.rulefile import RuleFile, load_rules
 from hilp.logic.signature import Signature
 
 SEED_MAX = 2**32 - 1
@@ -79,7 +79,8 @@ def load_query(args) -> tuple:
     check_state(state, sig, "--state")
     subgoal = observed = None
     if getattr(args, "subgoal", None) is not None:
-        subgoal = read_atom(args.subgoal, Where("--subgoal"))
+        text = args.subgoal.strip()
+        subgoal = read_atom(text[:-1] if text.endswith(".") else text, Where("--subgoal"))  # "reach_room(2)." as --goal takes it
         sig.check_atom(subgoal, "--subgoal", roles=(SUBGOAL,))
     if getattr(args, "observed", None) is not None:
         observed = read_facts(args.observed, "--observed")
@@ -118,8 +119,57 @@ def env_source(args):
 
 
 def load_domain(rules_path: str, signature: Optional[str], allow_scripts: bool = False) -> tuple[Signature, RuleFile]:
-    sig = Signature.from_file(default_signature_path(rules_path, signature))
+    sig = Signature.from_file(signature_path(rules_path, signature))
     return sig, load_rules(rules_path, sig, allow_scripts=allow_scripts)
+
+
+SIGNATURE_LINE = "% signature: "
+"""How a rule file names its signature in its header comment: a path (absolute, or relative to the
+rule file's folder) or the name of a registered domain. ``hilp induce`` and ``hilp train`` write it."""
+
+
+def resolve_signature(spec: str, what: str = "--signature", base: Optional[Path] = None) -> Path:
+    """A signature file, or the shipped signature of the registered domain ``spec``."""
+    from hilp.agents import domain
+
+    path = Path(spec)
+    if path.is_file():
+        return path
+    if base is not None and not path.is_absolute() and (base / path).is_file():
+        return base / path
+    names = domain.names()
+    if spec in names:
+        return domain.domain_class(spec).rules_dir() / "signature.lp"
+    raise InputError(what, f"{spec!r} is neither a signature file nor a registered domain ({', '.join(names)})")
+
+
+def signature_path(rules_path: str, given: Optional[str] = None) -> Path:
+    """``--signature`` (a file or a domain name), else ``signature.lp`` beside the rule file, else the
+    signature its header names (:data:`SIGNATURE_LINE`); an error naming all three if none."""
+    if given is not None:
+        return resolve_signature(given)
+    beside = Path(rules_path).with_name("signature.lp")
+    if beside.is_file():
+        return beside
+    spec = _header_signature(Path(rules_path))
+    if spec is not None:
+        return resolve_signature(spec, f"{rules_path}: its header's signature line", Path(rules_path).parent)
+    raise InputError(str(rules_path), f"no signature: pass --signature SIG (a file or a domain name), put signature.lp beside the rule file, or name it in the header ('{SIGNATURE_LINE}SIG')")
+
+
+def _header_signature(path: Path, max_lines: int = 40) -> Optional[str]:
+    """The SPEC of the first ``% signature: SPEC`` line among the file's leading comments."""
+    try:
+        with path.open("r", encoding="utf-8", errors="replace") as h:
+            for _ in range(max_lines):
+                line = h.readline(4096)
+                if not line or not line.startswith("%"):
+                    return None
+                if line.startswith(SIGNATURE_LINE):
+                    return line[len(SIGNATURE_LINE):].strip() or None
+    except OSError:
+        return None
+    return None
 
 
 def read_facts(spec: str, what: str = "--state"):

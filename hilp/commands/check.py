@@ -30,6 +30,10 @@ def run(args) -> int:
     from hilp.logic.simulate import Simulator
     from hilp.logic.transitions import read_log
 
+    from hilp.logic.errors import InputError
+
+    if args.rules.endswith(".jsonl") and not args.log.endswith(".jsonl"):
+        raise InputError(args.rules, "this looks like a transition log, not a rule file: the order is hilp check RULES LOG")
     sig, rules = load_domain(args.rules, args.signature, args.allow_scripts)
     transitions = read_log(args.log, sig)
     report = score(Simulator(rules, sig), transitions)
@@ -38,7 +42,7 @@ def run(args) -> int:
     print(f"precondition accuracy: {report.precondition_accuracy:.4f} ({report.precondition_correct}/{report.transitions})")
     print(f"next-state accuracy:   {report.next_state_accuracy:.4f} ({report.next_state_correct}/{report.successes})")
     if report.mistakes:
-        print(f"wrong transitions: {len(report.mistakes)}" + (f" (first {args.show})" if len(report.mistakes) > args.show else ""))
+        print(f"wrong transitions: {len(report.mistakes)} distinct" + (f" (first {args.show})" if len(report.mistakes) > args.show else ""))
         for m in report.mistakes[: args.show]:
             print("  " + m.describe(sig))
     return 0

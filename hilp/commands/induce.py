@@ -26,7 +26,7 @@ def add_arguments(p) -> None:
     from hilp.commands._common import at_least, seed
 
     p.add_argument("log", metavar="LOG", help="transition log (.jsonl)")
-    p.add_argument("--signature", metavar="SIG", required=True, help="signature file of the domain (.lp)")
+    p.add_argument("--signature", metavar="SIG", required=True, help="signature of the domain: a .lp file, or a registered domain's name (room, robot_nav, ...) for its shipped one")
     p.add_argument("-o", "--output", metavar="RULES", required=True, help="rule file to write (.lp)")
     p.add_argument("--seed", type=seed, default=0, help="random seed of the search sample and the weights (default 0)")
     p.add_argument("--rounds", type=at_least(1), default=None, metavar="N", help="refine-and-retrain rounds per target (default 3)")
@@ -38,21 +38,22 @@ def run(args) -> int:
 
     from tqdm import tqdm
 
+    from hilp.commands._common import SIGNATURE_LINE, resolve_signature
     from hilp.learner.induce import Settings, induce
+    from hilp.logic.fileio import check_output
     from hilp.logic.rulefile import write_rules
     from hilp.logic.signature import Signature
     from hilp.logic.transitions import read_log
 
-    from hilp.logic.fileio import check_output
-
-    check_output(args.output, [args.log, args.signature])
+    signature = resolve_signature(args.signature)
+    check_output(args.output, [args.log, str(signature)])
     start = time.perf_counter()
-    sig = Signature.from_file(args.signature)
+    sig = Signature.from_file(signature)
     transitions = read_log(args.log, sig)
     settings = Settings(seed=args.seed)
     if args.rounds is not None:
         settings = replace(settings, rounds=args.rounds)
-    bar = tqdm(total=1 + 2 * len(sig.events), desc="targets", unit="target", file=sys.stderr, disable=args.quiet, leave=False)
+    bar = tqdm(total=1 + 2 * len(sig.events), desc="targets", unit="target", file=sys.stderr, disable=True if args.quiet else None, leave=False)
 
     def progress(message: str) -> None:
         if " clauses from " in message or message.endswith("no rule"):
@@ -65,7 +66,8 @@ def run(args) -> int:
         bar.close()
     header = (
         f"Transition rules learned by `hilp induce` from {args.log} ({len(transitions)} transitions),\n"
-        f"signature {args.signature}, seed {args.seed}. Contract: docs/rule-files.md.\n"
+        f"seed {args.seed}. Contract: docs/rule-files.md.\n"
+        f"{SIGNATURE_LINE[2:]}{signature.resolve()}\n"
         "Each clause: its weight, and the positives it covers / the negatives it wrongly covers in the log."
     )
     write_rules(args.output, result.rules, header)

@@ -113,7 +113,7 @@ def run(args) -> int:
     if not args.no_progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=cfg.episodes, initial=agent.real_episodes, unit="ep", file=sys.stderr, dynamic_ncols=True)
+        bar = tqdm(total=cfg.episodes, initial=agent.real_episodes, unit="ep", file=sys.stderr, dynamic_ncols=True, disable=None)  # None: off when stderr is no terminal
 
     def progress(r: Run) -> None:
         if bar is not None:

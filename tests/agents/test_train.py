@@ -137,3 +137,12 @@ def test_from_run_starts_with_its_options_rules_and_subtask_statistics(locked_ma
     assert main(["train", "--map", open_map, "--agent", "hdqn", "--episodes", "2", "--from", str(src), "--out", str(out), *FAST]) == 0
     assert main(["train", "--map", open_map, "--agent", "ilp", "--episodes", "1", "--from", str(src), "--rules", str(src / "rules.lp"), "--out", str(tmp_path / "x"), *FAST]) == 2
     assert main(["train", "--map", open_map, "--agent", "ilp", "--episodes", "1", "--from", str(tmp_path), "--out", str(tmp_path / "y"), *FAST]) == 2
+
+
+def test_trained_rules_name_their_signature_so_check_needs_no_flag(open_map, tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["train", "--map", open_map, "--agent", "ilp", "--episodes", "3", "--out", str(out), *FAST]) == 0
+    assert "% signature: room\n" in (out / "rules.lp").read_text()
+    capsys.readouterr()
+    assert main(["check", str(out / "rules.lp"), str(out / "transitions.jsonl")]) == 0
+    assert "precondition accuracy" in capsys.readouterr().out
