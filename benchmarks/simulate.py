@@ -7,8 +7,11 @@ train, test1, test2). Two sets: *distinct* (no two queries give the parts the sa
 recorded* (a log as `hilp record` writes it, repeats included). Every mode runs on a new
 :class:`Simulator`, so no mode profits from another's grounding or cache:
 
-- *fresh Control*: :meth:`Simulator.simulate_fresh`, each part grounded by name over the query's
-  facts in a new ``clingo.Control`` (the baseline; the first ``--single`` distinct queries);
+- *fresh Control per part*: :meth:`Simulator.simulate_fresh`, each part grounded by name over the
+  query's facts in a new ``clingo.Control`` (how ``simulate`` answered before; the first
+  ``--single`` distinct queries);
+- *fresh Control per query*: :meth:`Simulator.simulate_one_control`, both parts in one new
+  Control with the query's facts, only the shown atoms read back (the baseline the ratios use);
 - *one by one*: :meth:`Simulator.simulate` per query, over the same queries and over every
   distinct one (the first includes the groundings a cold simulator makes);
 - *batched B*: :meth:`Simulator.simulate_batch` over chunks of B queries.
@@ -72,8 +75,11 @@ def bench_domain(domain: str, n: int, single: int) -> None:
     print(f"\n{domain}: {len(distinct)} distinct queries; {len(recorded)} as recorded ({repeats} of them distinct)")
     first = distinct[:single]
     reference = Simulator(rules, sig)
-    base, want = cpu_rate(len(first), lambda: [reference.simulate_fresh(q.state, q.subgoal, q.observed) for q in first])
-    print(f"  {'fresh Control, one by one':<36} {base:9,.0f} transitions/s   (baseline, {len(first)} distinct)")
+    per_part, want = cpu_rate(len(first), lambda: [reference.simulate_fresh(q.state, q.subgoal, q.observed) for q in first])
+    base, lean = cpu_rate(len(first), lambda: [reference.simulate_one_control(q.state, q.subgoal, q.observed) for q in first])
+    assert lean == want, "one fresh Control per query and one per part disagree"
+    print(f"  {'fresh Control per part':<36} {per_part:9,.0f} transitions/s   (the contract's reading, as simulate was; {len(first)} distinct)")
+    print(f"  {'fresh Control per query':<36} {base:9,.0f} transitions/s   (baseline: the leanest fresh Control; {len(first)} distinct)")
 
     def line(name: str, rate: float, sim: Simulator) -> None:
         print(f"  {name:<36} {rate:9,.0f} transitions/s  {rate / base:6.1f}x baseline   ({sim.groundings} groundings)")

@@ -163,6 +163,20 @@ class Simulator:
         derived = self._solve_part(EFFECT, contract.effect_facts(state, subgoal, self.signature, observed))
         return self._predict(state, subgoal, subgoals, contract.effect_changes(derived, self.signature))
 
+    def simulate_one_control(self, state: Iterable[Atom], subgoal: Atom, observed: Optional[Iterable[Atom]] = None) -> Prediction:
+        """One query in one fresh ``clingo.Control``: the shared grounding's program with the
+        query's input facts as facts, both parts grounded and solved at once (the leanest use of
+        a fresh Control per query; a baseline for benchmarks, answering as :meth:`simulate_fresh`)."""
+        q = Query(frozenset(state), subgoal, None if observed is None else frozenset(observed))
+        pre, eff = self._fact_atoms(q)
+        facts = encode.facts(self._external(_PRE, a) for a in _ordered(pre)) + encode.facts(self._external(_EFF, a) for a in _ordered(eff))
+        symbols = asp.solve([("base", self._program + facts)], ["base"], origin=self.rules.path, shown=True, scripts=bool(self.rules.scripts))
+        shown = [(sym.name, asp.symbol_to_atom(sym.arguments[-1])) for sym in symbols]
+        subgoals = frozenset(a for tag, a in shown if tag == _PRE)
+        if subgoal not in subgoals:
+            return self._predict(q.state, subgoal, subgoals, None)
+        return self._predict(q.state, subgoal, subgoals, contract.effect_changes([a for tag, a in shown if tag == _EFF], self.signature))
+
     def part_model(self, part: str, facts: Iterable[Atom]) -> list[Atom]:
         """Every atom true when ``part`` is grounded by name over ``facts`` (facts included)."""
         return self._solve_part(part, frozenset(facts))

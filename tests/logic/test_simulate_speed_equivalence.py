@@ -186,3 +186,9 @@ def test_plans_are_those_of_a_fresh_control_per_horizon(domain):
                 assert plan(rules, sig, s, g, horizon=horizon) == want
                 found += want is not None
     assert found  # some of them have plans
+
+
+def test_one_fresh_control_per_query_answers_as_one_per_part(room_sim, nav_sim):
+    for sim, domain in ((room_sim, "room"), (nav_sim, "robot_nav")):
+        for t in read_log(shipped(domain, "example.jsonl"), sim.signature):
+            assert sim.simulate_one_control(t.state, t.subgoal, t.next_state) == sim.simulate_fresh(t.state, t.subgoal, t.next_state)
