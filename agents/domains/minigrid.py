@@ -1,0 +1,228 @@
+"""The MiniGrid domain: Farama's registered MiniGrid envs as hilp sees them (docs/minigrid.md).
+
+A world is a registered MiniGrid env id (``--world MiniGrid-DoorKey-8x8-v0``). The labelling is
+:mod:`hilp.envs.minigrid.labels`: only what the agent has seen, objects named by type and colour.
+Subgoals are ``reach(Y)`` of a seen object Y: step onto the goal square; stand in door Y, opening
+it first (a locked one opens only with the key of its colour in hand); pick up key, ball or box Y,
+dropping what is carried beside it first. The goal is the mission's: ``reach(goal)``, or
+``reach(T)`` for the object T it says to pick up.
+
+The option is one goal-conditioned DQN shared by every subgoal and every task
+(:class:`hilp.agents.options.DQNOption`) over MiniGrid's own egocentric observation (the 7×7×3
+image, scaled) and the target's features: its kind, its offset in the agent's frame (forward,
+right, over the grid's size), whether it is a door that is open, whether the agent carries
+something, and whether the target lies on the floor where the agent has seen it (the option's
+initiation set). Its actions are MiniGrid's first six (``done`` does nothing in these tasks).
+A trial ends when the subgoal holds, when the env's episode terminates, or when the agent picks up
+something other than its target.
+
+Not yet here: options pre-training (``--pretrain``) and hindsight relabelling.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Optional
+
+import gymnasium as gym
+import numpy as np
+
+try:
+    import hilp.envs.minigrid as _minigrid_envs
+except ImportError as _err:  # the optional extra is missing: the registry reports this line
+    raise ImportError(str(_err)) from None
+from hilp.envs.minigrid.labels import START, TARGETS
+from hilp.envs.minigrid.oracle import plan
+from hilp.logic.errors import InputError
+from hilp.logic.signature import Signature
+from hilp.logic.terms import Atom, atom
+
+from ..domain import Step, SubgoalOffer, TrialLog
+
+TASKS = (
+    "MiniGrid-DoorKey-8x8-v0",
+    "MiniGrid-KeyCorridorS3R3-v0",
+    "MiniGrid-UnlockPickup-v0",
+    "MiniGrid-BlockedUnlockPickup-v0",
+    "MiniGrid-MultiRoom-N4-S5-v1",
+)
+N_ACTIONS = 6  # left, right, forward, pickup, drop, toggle
+_IMAGE = 7 * 7 * 3
+_SCALE = np.tile(np.array([1 / 10, 1 / 5, 1 / 2], dtype=np.float32), 49)  # MiniGrid's object, colour, state indices
+N_INPUTS = _IMAGE + len(TARGETS) + 5
+P_NEAR = 0.8  # hilp record: a subgoal the agent can reach now with this probability, else any named object
+
+
+@dataclass(frozen=True)
+class MiniGridSettings:
+    budget: int = 40  # low-level steps one trial of the option may take (a room of DoorKey-8x8 is crossed in under 20)
+
+
+def can_start(x: np.ndarray) -> bool:
+    """The option's initiation set: its target lies on the floor where the agent has seen it."""
+    return bool(x[-1])
+
+
+class MiniGridOracle:
+    """Shortest path over the seen grid (:func:`hilp.envs.minigrid.oracle.plan`) as a :class:`Policy`."""
+
+    reads_input = False
+
+    def __init__(self, env):
+        self.env = env
+        self.actions: list = []
+
+    def begin(self, subgoal: Atom, x) -> bool:
+        u = self.env.unwrapped
+        self.actions = list(reversed(plan(u.inner, u.memory, str(subgoal.args[0])) or []))
+        return bool(self.actions)
+
+    def act(self, x, rng, explore: bool, epsilon):
+        return self.actions.pop() if self.actions else None
+
+
+class MiniGridDomain:
+    """MiniGrid's registered envs as the hierarchy sees them (see the module docstring)."""
+
+    name = "minigrid"
+    env_id = _minigrid_envs.ENV_ID
+    Settings = MiniGridSettings
+    worlds = TASKS
+    default_world = TASKS[0]
+    world_help = "a registered MiniGrid env id, e.g. " + ", ".join(TASKS) + " (docs/minigrid.md)"
+    ignore = ()
+    record_budget = 200  # hilp record: the oracle's steps per trial
+    record_subgoals = 40  # hilp record: attempts per episode at most
+
+    def __init__(self, world: str = TASKS[0], settings: Optional[MiniGridSettings] = None):
+        self.settings = settings or MiniGridSettings()
+        self.env = gym.make(self.env_id, **self.env_kwargs(world, self.settings))
+        self.u = self.env.unwrapped
+        self.world = world
+        self.signature = Signature.from_file(self.rules_dir() / "signature.lp")
+        self.budget = int(self.settings.budget)
+        self._offer = SubgoalOffer(self.signature, lambda g: str(g.args[0]) != START)
+        self._target = ""
+        self._carried = None
+        self._won = False
+
+    @classmethod
+    def rules_dir(cls) -> Path:
+        return Path(str(resources.files("hilp.rules").joinpath("minigrid")))
+
+    @classmethod
+    def env_kwargs(cls, world: str, settings: Optional[MiniGridSettings] = None) -> dict:
+        return {"world": world}
+
+    # -- labelling -------------------------------------------------------------------------------
+    def reset(self, seed: int) -> frozenset:
+        self.env.reset(seed=seed)
+        self._won = False
+        return self.u.symbolic_state()
+
+    def state(self) -> frozenset:
+        return self.u.symbolic_state()
+
+    @property
+    def goal(self) -> frozenset:
+        if self.u.target is None:
+            raise InputError(self.world, f"the mission {self.u.inner.mission!r} names no goal square and no object to pick up")
+        return frozenset({atom("reach", self.u.target)})
+
+    @property
+    def solved(self) -> bool:
+        return self._won
+
+    def subgoals(self, state: frozenset, known: frozenset = frozenset()) -> list:
+        """``reach`` of the objects named in the state (never ``start``); cached."""
+        return self._offer(state, known)
+
+    def save(self):
+        return self.u.get_state(), self._won
+
+    def restore(self, saved) -> None:
+        world, self._won = saved
+        self.u.set_state(world)
+
+    # -- one trial -------------------------------------------------------------------------------
+    def begin(self, subgoal: Atom) -> None:
+        self._target = str(subgoal.args[0])
+        self._carried = self.u.inner.carrying
+
+    def option_input(self, subgoal: Atom) -> np.ndarray:
+        u = self.u.inner
+        x = np.zeros(N_INPUTS, dtype=np.float32)
+        x[:_IMAGE] = u.gen_obs()["image"].reshape(-1) * _SCALE
+        found = self.u.memory.objects(u).get(str(subgoal.args[0]))
+        if found is not None and found[1] is not None:
+            obj, pos = found
+            rel = np.subtract(pos, u.agent_pos)
+            x[_IMAGE + TARGETS.index(obj.type)] = 1.0
+            x[-5] = float(rel @ u.dir_vec) / u.grid.width
+            x[-4] = float(rel @ u.right_vec) / u.grid.width
+            x[-3] = float(obj.type == "door" and obj.is_open)
+            x[-1] = 1.0
+        x[-2] = float(u.carrying is not None)
+        return x
+
+    def achieved(self, name: str) -> bool:
+        """Whether ``reach(name)`` holds now: carried, or the agent stands on it."""
+        u = self.u.inner
+        if u.carrying is not None and getattr(u.carrying, "hilp_name", None) == name:
+            return True
+        found = self.u.memory.objects(u).get(name)
+        return found is not None and found[1] == tuple(int(v) for v in u.agent_pos)
+
+    def step(self, action) -> Step:
+        _, reward, terminated, _, _ = self.env.unwrapped.step(int(action))
+        self._won |= bool(terminated and reward > 0)
+        success = self.achieved(self._target)
+        if success:
+            self.u.place = self._target
+        carried = self.u.inner.carrying
+        wrong = carried is not None and carried is not self._carried and not success
+        return Step(float(reward), success or terminated or wrong, success)
+
+    def relabel(self, option, trial: TrialLog) -> None:
+        """No hindsight relabelling yet."""
+
+    # -- the low level ---------------------------------------------------------------------------
+    def oracle(self) -> MiniGridOracle:
+        return MiniGridOracle(self.env)
+
+    def make_option(self, config, seed: int):
+        """The shared goal-conditioned DQN option over MiniGrid's observation and the target's features."""
+        from hilp.agents.options import DQNOption
+
+        return DQNOption(N_INPUTS, N_ACTIONS, config, seed, initiation=can_start)
+
+    def pretrain(self, option, steps: int, seed: int, progress=None) -> int:
+        if steps:
+            raise InputError("--pretrain", "the minigrid domain has no option pre-training yet")
+        return 0
+
+    # -- hilp record and hilp render -------------------------------------------------------------
+    def explore(self, rng: np.random.Generator) -> Atom:
+        """A subgoal the agent can reach now (``connect`` or ``lock`` from its place) with P_NEAR,
+        else any object named in the state, so that a log holds successes and failures."""
+        state = self.state()
+        offered = self.subgoals(state)
+        here = self.u.place
+        near = [g for g in offered if atom("connect", here, g.args[0]) in state or atom("lock", here, g.args[0]) in state]
+        pool = near if near and rng.random() < P_NEAR else offered
+        if not pool:
+            return atom("reach", START)  # nothing seen to reach: a failed attempt
+        return pool[int(rng.integers(len(pool)))]
+
+    @classmethod
+    def render_png(cls, world: str, path: str, seed: int = 0) -> None:
+        import matplotlib.pyplot as plt
+
+        from hilp.logic.fileio import atomic_open
+
+        env = gym.make(cls.env_id, world=world, render_mode="rgb_array")
+        env.reset(seed=seed)
+        with atomic_open(path, "wb") as h:
+            plt.imsave(h, env.render(), format="png")
