@@ -79,6 +79,9 @@ class Atom:
     def __str__(self) -> str:
         return self._text
 
+    def __repr__(self) -> str:  # clingo's text, not the dataclass's fields, in tracebacks and test output
+        return self._text
+
     def __getstate__(self):
         return (self.pred, self.args)
 

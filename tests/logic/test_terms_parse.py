@@ -112,3 +112,11 @@ def test_rule_file_value_is_plain_data():
     rules = rules_from_text(shipped("room", "reference.lp").read_text(), sig)
     assert isinstance(rules, RuleFile)
     assert str(rules.effect[2]) == "del(has_key_color(D)) :- reach_room(X), room_has_key_color(X,C), has_key_color(D), D != C."
+
+
+def test_atoms_show_as_clingo_text():
+    from hilp.logic.terms import atom
+
+    a = atom("lock", 1, 2, "red")
+    assert repr(a) == str(a) == "lock(1,2,red)"
+    assert repr([a]) == "[lock(1,2,red)]"
