@@ -107,6 +107,7 @@ class MiniGridDomain:
         self._target = ""
         self._carried = None
         self._won = False
+        self.env.reset(seed=0)  # a world from the start, as the other domains have (the goal names its object)
 
     @classmethod
     def rules_dir(cls) -> Path:

@@ -1,0 +1,89 @@
+"""The minigrid domain: labelling from seen cells only, the oracle, save/restore, the reference rules on every task."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+pytest.importorskip("minigrid")
+
+from hilp.agents.domains.minigrid import TASKS, MiniGridDomain  # noqa: E402
+from hilp.agents.record import record  # noqa: E402
+from hilp.agents.solver import attempt  # noqa: E402
+from hilp.logic.check import score  # noqa: E402
+from hilp.logic.rulefile import load_rules  # noqa: E402
+from hilp.logic.simulate import Simulator  # noqa: E402
+from hilp.logic.terms import atom  # noqa: E402
+
+
+def reach(domain, name):
+    return attempt(domain, atom("reach", name), domain.oracle(), 1, domain.record_budget, np.random.default_rng(0)).transition
+
+
+def test_objects_are_labelled_only_once_seen():
+    d = MiniGridDomain("MiniGrid-DoorKey-8x8-v0")
+    for seed in range(10):
+        state = d.reset(seed=seed)
+        u = d.u.inner
+        named = {str(a.args[0]) for a in state if a.pred.startswith("is_")}
+        for name, (obj, pos) in d.u.memory.objects(u).items():
+            assert pos is None or d.u.memory.seen[pos]
+        gx, gy = next((i, j) for i in range(u.grid.width) for j in range(u.grid.height) if (c := u.grid.get(i, j)) is not None and c.type == "goal")
+        assert ("goal" in named) == bool(d.u.memory.seen[gx, gy])
+        assert d.goal == frozenset({atom("reach", "goal")})
+
+
+def test_locked_door_opens_only_with_the_key_of_its_colour():
+    d = MiniGridDomain("MiniGrid-DoorKey-8x8-v0")
+    d.reset(seed=0)
+    assert not reach(d, "door_yellow").success  # no key in hand
+    got = reach(d, "key_yellow")
+    assert got.success and atom("carrying", "key_yellow") in got.next_state
+    opened = reach(d, "door_yellow")
+    assert opened.success and atom("open", "door_yellow") in opened.next_state
+
+
+def test_restore_puts_the_world_back_exactly():
+    d = MiniGridDomain("MiniGrid-KeyCorridorS3R3-v0")
+    d.reset(seed=4)
+    saved, before = d.save(), d.state()
+    rng = np.random.default_rng(0)
+    actions = [int(a) for a in rng.integers(6, size=40)]
+    for a in actions:
+        d.step(a)
+    after = (d.state(), d.u.inner.agent_pos, d.u.inner.step_count)
+    d.restore(saved)
+    assert d.state() == before
+    for a in actions:
+        d.step(a)
+    assert (d.state(), d.u.inner.agent_pos, d.u.inner.step_count) == after
+
+
+@pytest.mark.parametrize("world", TASKS)
+def test_reference_rules_are_exact_on_a_recorded_log_of_every_task(world):
+    d = MiniGridDomain(world)
+    rules = load_rules(MiniGridDomain.rules_dir() / "reference.lp", d.signature)
+    log = list(record(d, episodes=3, seed=1))
+    assert any(t.success for t in log) and not all(t.success for t in log)
+    got = score(Simulator(rules, d.signature), log)
+    assert got.precondition_accuracy == 1.0 and got.next_state_accuracy == 1.0
+
+
+def test_an_unknown_env_id_is_one_error_line(tmp_path):
+    done = subprocess.run([sys.executable, "-m", "hilp", "record", "--env", "minigrid", "--world", "MiniGrid-NoSuchTask-v0", "-o", str(tmp_path / "x.jsonl")], capture_output=True, text=True)
+    assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1 and "MiniGrid-NoSuchTask-v0" in done.stderr
+
+
+def test_without_minigrid_installed_env_minigrid_says_how_to_install_it(tmp_path):
+    code = ("import sys; sys.modules['minigrid'] = None; from hilp.cli import main; "
+            f"sys.exit(main(['record', '--env', 'minigrid', '--episodes', '1', '-o', {str(tmp_path / 'x.jsonl')!r}]))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1
+    assert "pip install 'hilp[minigrid]'" in done.stderr
+
+
+def test_hilp_imports_without_minigrid():
+    code = "import sys; sys.modules['minigrid'] = None; import hilp.cli, hilp.envs, hilp.agents.domain as d; print('minigrid' in d.names())"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0 and done.stdout.strip() == "True", done.stderr
