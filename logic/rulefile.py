@@ -140,7 +140,11 @@ def _check_declared(a: Atom, signature: Signature, where: Where) -> None:
     if a.pred == CUR_ACT:
         raise InputError(where, f"cur_act/2 is precondition input; it cannot appear here: {a}")
     if p is None:
-        raise InputError(where, f"unknown predicate {a.pred}/{a.arity} (not in {signature.path})")
+        import difflib
+
+        close = difflib.get_close_matches(a.pred, [q.name for q in signature.predicates], n=1)
+        hint = f"; did you mean {close[0]}?" if close else ""
+        raise InputError(where, f"unknown predicate {a.pred}/{a.arity} (not in {signature.path}){hint}")
     if p.arity != a.arity:
         raise InputError(where, f"{a} has {a.arity} arguments, but {p} is declared in {signature.path}")
 

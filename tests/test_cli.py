@@ -212,3 +212,10 @@ def test_a_closed_pipe_ends_quietly(cli, tmp_path):
     cmd = f"{sys.executable} -m hilp check {empty} {log} --signature {sig} --show 100000 | head -1"
     done = subprocess.run(cmd, shell=True, capture_output=True, text=True)
     assert done.stdout.startswith("rules: ") and done.stderr == ""
+
+
+def test_a_predicate_typo_suggests_the_declared_name(cli, tmp_path):
+    typo = tmp_path / "typo.lp"
+    typo.write_text("#program precondition.\nreach_room(Y) :- cur_act(X,Y), conect(X,Y).\n#program effect.\n")
+    rc, _, err = cli("check", str(typo), str(shipped("room", "example.jsonl")), "--signature", "room")
+    assert rc == 2 and f"{typo}:2:" in err and "did you mean connect?" in err
