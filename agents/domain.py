@@ -109,6 +109,7 @@ class Domain(Protocol):
     default_world: ClassVar[str]
     world_help: ClassVar[str]  # what ``--world`` takes, one line for ``--help``
     ignore: ClassVar[tuple]  # event predicates the high level does not key on
+    fixed_world: ClassVar[bool]  # every episode is the same world, so properties seen in one hold in the next (a map); False: drawn anew
 
     env: Any  # the gymnasium env (``gym.make(env_id, ...)``)
     world: str  # the world's name; transitions are logged with ``env="<name>:<world>"``
@@ -134,6 +135,9 @@ class Domain(Protocol):
 
     @property
     def solved(self) -> bool: ...  # the env's task is done (terminated)
+
+    @property
+    def truncated(self) -> bool: ...  # the world's own episode limit is spent (every low-level step since reset counted): the episode ends
 
     def subgoals(self, state: frozenset, known: frozenset = frozenset()) -> list: ...  # subgoals on offer that the world can run
 

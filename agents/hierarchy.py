@@ -94,6 +94,8 @@ class Hierarchy:
         if self.real_episodes == 0:
             self.env_steps += d.pretrain(self.option, c.pretrain, self.seed, self._report)  # pre-training steps count too
         state = d.reset(seed=int(self.rng.integers(2**31)))
+        if not d.fixed_world:
+            self.known = frozenset()  # a world drawn anew: nothing seen before holds
         self.initial = state
         self.reached.add(current_subgoal(state, d.signature))
         goal = d.goal
@@ -119,6 +121,8 @@ class Hierarchy:
             self.reached.add(current_subgoal(state, d.signature))
             if done:
                 out.success = True
+                break
+            if d.truncated:
                 break
         self.known |= observed_properties(state, d.signature)
         self.env_steps += out.env_steps

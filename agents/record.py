@@ -30,7 +30,7 @@ def record(domain: Domain, episodes: int = 20, seed: int = 0, noise: float = 0.0
         for _ in range(domain.record_subgoals):
             att = attempt(domain, domain.explore(rng), oracle, trials, domain.record_budget, rng, noise=noise)
             yield replace(att.transition, episode=episode)
-            if domain.solved:
+            if domain.solved or domain.truncated:
                 break
         if on_episode is not None:
             on_episode()

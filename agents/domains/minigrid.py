@@ -93,10 +93,12 @@ class MiniGridDomain:
     default_world = TASKS[0]
     world_help = "a registered MiniGrid env id, e.g. " + ", ".join(TASKS) + " (docs/minigrid.md)"
     ignore = ()
+    fixed_world = False  # MiniGrid draws a new layout every episode
     record_budget = 200  # hilp record: the oracle's steps per trial
     record_subgoals = 40  # hilp record: attempts per episode at most
 
     def __init__(self, world: str = TASKS[0], settings: Optional[MiniGridSettings] = None):
+        self._spent = 0
         self.settings = settings or MiniGridSettings()
         self.env = gym.make(self.env_id, **self.env_kwargs(world, self.settings))
         self.u = self.env.unwrapped
@@ -121,6 +123,7 @@ class MiniGridDomain:
     def reset(self, seed: int) -> frozenset:
         self.env.reset(seed=seed)
         self._won = False
+        self._spent = self.u.inner.step_count  # the look-around turns count
         return self.u.symbolic_state()
 
     def state(self) -> frozenset:
@@ -131,6 +134,11 @@ class MiniGridDomain:
         if self.u.target is None:
             raise InputError(self.world, f"the mission {self.u.inner.mission!r} names no goal square and no object to pick up")
         return frozenset({atom("reach", self.u.target)})
+
+    @property
+    def truncated(self) -> bool:
+        """MiniGrid's ``max_steps``, against every low-level step since reset, failed trials included."""
+        return self._spent >= self.u.inner.max_steps
 
     @property
     def solved(self) -> bool:
@@ -178,6 +186,7 @@ class MiniGridDomain:
 
     def step(self, action) -> Step:
         _, reward, terminated, _, _ = self.env.unwrapped.step(int(action))
+        self._spent += 1
         self._won |= bool(terminated and reward > 0)
         success = self.achieved(self._target)
         if success:

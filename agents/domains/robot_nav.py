@@ -68,6 +68,7 @@ class RobotNavDomain:
     default_world = "train"
     world_help = f"robot_nav layout: a built-in name ({', '.join(BUILTIN_LAYOUTS)}) or a layout JSON file (docs/robot_nav.md)"
     ignore = ()
+    fixed_world = False  # circles are placed anew every episode
 
     def __init__(self, world: str = "train", settings: Optional[NavOptionConfig] = None):
         self.settings = settings or NavOptionConfig()
@@ -101,6 +102,10 @@ class RobotNavDomain:
     @property
     def goal(self) -> frozenset:
         return frozenset(self.u.goal)
+
+    @property
+    def truncated(self) -> bool:
+        return False  # no episode limit of its own: T_max high-level steps bound an episode
 
     @property
     def solved(self) -> bool:

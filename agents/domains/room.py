@@ -107,6 +107,7 @@ class RoomDomain:
     default_world = "train"
     world_help = f"room map: a built-in name ({', '.join(BUILTIN_MAPS)}) or a map file (docs/room.md)"
     ignore = ("visited",)
+    fixed_world = True  # one map: what was seen in one episode holds in the next
     record_budget = 100  # hilp record: the oracle's steps per trial
     record_subgoals = 100  # hilp record: attempts per episode at most
 
@@ -145,6 +146,10 @@ class RoomDomain:
     @property
     def goal(self) -> frozenset:
         return frozenset((self.u.goal,))
+
+    @property
+    def truncated(self) -> bool:
+        return False  # no episode limit of its own: T_max high-level steps bound an episode
 
     @property
     def solved(self) -> bool:

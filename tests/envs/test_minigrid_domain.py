@@ -87,3 +87,21 @@ def test_hilp_imports_without_minigrid():
     code = "import sys; sys.modules['minigrid'] = None; import hilp.cli, hilp.envs, hilp.agents.domain as d; print('minigrid' in d.names())"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0 and done.stdout.strip() == "True", done.stderr
+
+
+def test_an_episode_ends_when_minigrid_max_steps_are_spent():
+    from hilp.agents.hdqn import HDQNAgent
+    from hilp.agents.hierarchy import AgentConfig
+
+    d = MiniGridDomain(TASKS[0])
+    d.reset(seed=0)
+    limit = d.u.inner.max_steps
+    assert not d.truncated
+    agent = HDQNAgent(d, AgentConfig(trials=3, t_max=10_000), seed=0)
+    result = agent.episode(1)[0]
+    # the episode stops after the attempt in which the limit ran out: at most one attempt over it
+    assert result.success or (d.truncated and result.env_steps > limit - 3 * d.budget)
+    assert result.env_steps <= limit + 3 * d.budget and result.high_steps < 10_000
+    log = list(record(MiniGridDomain(TASKS[0]), episodes=2, seed=0))
+    for ep in (0, 1):
+        assert sum(t.steps for t in log if t.episode == ep) <= limit + MiniGridDomain.record_budget

@@ -123,6 +123,7 @@ class LineDomain:
     default_world = "short"
     world_help = "tiny_line world: short, long, or N,S,G,T (N cells, start in S, a gate after cell G, the ticket in cell T)"
     ignore = ()
+    fixed_world = True
     record_budget = 20
     record_subgoals = 30
 
@@ -153,6 +154,10 @@ class LineDomain:
     @property
     def goal(self) -> frozenset:
         return frozenset({atom("at", self.u.n)})
+
+    @property
+    def truncated(self) -> bool:
+        return False  # no episode limit of its own: T_max high-level steps bound an episode
 
     @property
     def solved(self) -> bool:
