@@ -7,7 +7,7 @@ input features, its own settings dataclass, and its record and render hooks. hil
 the trainer, the scripts and the tests know a world only through this protocol and the registry.
 
 The registry maps a name to a domain class. It reads the entry point group ``hilp.domains``
-(hilp's own ``room`` and ``robot_nav`` are registered there by hilp's ``pyproject.toml``, exactly as
+(hilp's own ``room``, ``robot_nav`` and ``minigrid`` are registered there by hilp's ``pyproject.toml``, exactly as
 a package outside hilp registers its own), plus anything passed to :func:`register` in this
 process. ``docs/domains.md`` walks through adding a world.
 
