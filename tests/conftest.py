@@ -13,3 +13,22 @@ def cli(capsys):
         return rc, out, err
 
     return run
+
+
+class Parked:
+    """A robot-navigation policy that stands still: every trial of it fails for its whole budget."""
+
+    reads_input = False
+
+    def begin(self, subgoal, x):
+        return True
+
+    def act(self, x, rng, explore, epsilon):
+        import numpy as np
+
+        return np.zeros(2, dtype=np.float32)
+
+
+@pytest.fixture
+def parked():
+    return Parked()

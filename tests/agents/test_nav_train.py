@@ -49,24 +49,15 @@ def test_entering_a_circle_whose_constraint_fails_blocks_the_attempt_after_one_t
     assert again.transition.success and len(again.trials) == 1
 
 
-def test_stall_give_up_ends_a_trial_that_makes_no_progress(small_layout):
+def test_stall_give_up_ends_a_trial_that_makes_no_progress(small_layout, parked):
     d = make("robot_nav", small_layout, NavOptionConfig(stall_steps=40))
     d.reset(seed=0)
 
-    class Parked:
-        reads_input = False
-
-        def begin(self, subgoal, x):
-            return True
-
-        def act(self, x, rng, explore, epsilon):
-            return np.zeros(2, dtype=np.float32)
-
-    t = run_trial(d, atom("achieve_obj", 3), Parked(), d.budget, np.random.default_rng(0))
+    t = run_trial(d, atom("achieve_obj", 3), parked, d.budget, np.random.default_rng(0))
     assert not t.success and t.steps == 40
     off = make("robot_nav", small_layout)
     off.reset(seed=0)
-    assert run_trial(off, atom("achieve_obj", 3), Parked(), off.budget, np.random.default_rng(0)).steps == off.budget
+    assert run_trial(off, atom("achieve_obj", 3), parked, off.budget, np.random.default_rng(0)).steps == off.budget
 
 
 def test_progress_reports_env_steps_while_pretraining_and_inside_an_episode(small_layout):

@@ -127,22 +127,13 @@ def test_failed_attempt_restores_the_world():
     assert (env.body.snapshot(), env.symbolic_state()) == before
 
 
-def test_failed_attempt_without_a_block_runs_every_trial_for_the_whole_budget():
+def test_failed_attempt_without_a_block_runs_every_trial_for_the_whole_budget(parked):
     domain = make("robot_nav", "train")
     domain.reset(seed=0)
     env = domain.u
     before = (env.body.snapshot(), env.symbolic_state())
 
-    class Parked:
-        reads_input = False
-
-        def begin(self, subgoal, x):
-            return True
-
-        def act(self, x, rng, explore, epsilon):
-            return np.zeros(2, dtype=np.float32)
-
-    out = attempt(domain, labels.subgoal(circle_of(env, "red")), Parked(), 2, domain.budget, np.random.default_rng(0))
+    out = attempt(domain, labels.subgoal(circle_of(env, "red")), parked, 2, domain.budget, np.random.default_rng(0))
     assert not out.transition.success and out.transition.next_state == out.transition.state
     assert out.transition.steps == 2 * 300 and out.outcomes == (False, False)
     assert (env.body.snapshot(), env.symbolic_state()) == before
