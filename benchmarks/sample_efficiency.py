@@ -1,4 +1,4 @@
-"""Sample efficiency on the room train map: environment steps to 90 % success, per agent, over seeds.
+"""Sample efficiency on any domain and world: environment steps to 90 % success, per agent, over seeds.
 
 For every agent and seed it runs ``hilp train`` (in-process, through :class:`hilp.agents.train.Run`)
 into ``OUT/<agent>-<seed>/`` — an existing finished run is reused, an unfinished one resumed — and
@@ -9,6 +9,12 @@ a ratio of ``hdqn``'s; the curves of every run are drawn into ``OUT/sample_effic
 
     .venv/bin/python benchmarks/sample_efficiency.py --seeds 0 1 2 3 4 --episodes 300 --out runs/bench
     .venv/bin/python benchmarks/sample_efficiency.py --agents ilp hdqn --jobs 2
+    .venv/bin/python benchmarks/sample_efficiency.py --env robot_nav --world train --pretrain 120000 --episodes 150 --out runs/nav
+    .venv/bin/python benchmarks/sample_efficiency.py --env robot_nav --world test1 --agents ilp --from runs/nav --out runs/nav-test1
+
+``--from DIR`` starts each ``<agent>-<seed>`` run from ``DIR/<agent>-<seed>`` (``hilp train --from``:
+rules, options, subtask statistics); ``--rules-from DIR`` from its ``rules.lp`` only. The runs
+checkpoint after every episode, so a killed benchmark goes on where it stopped.
 """
 
 from __future__ import annotations
@@ -23,12 +29,12 @@ from pathlib import Path
 THRESHOLD = 0.9
 
 
-def train_one(agent: str, seed: int, episodes: int, room_map: str, out: str) -> float:
+def train_one(agent: str, seed: int, episodes: int, env: str, world: str, out: str, pretrain: int = 0, source=None, rules=None) -> float:
     from hilp.agents.hierarchy import AgentConfig
     from hilp.agents.train import Run, TrainConfig, make_agent
 
-    cfg = TrainConfig(env="room", world=room_map, agent=agent, episodes=episodes, seed=seed)
-    a = make_agent(cfg, AgentConfig())
+    cfg = TrainConfig(env=env, world=world, agent=agent, episodes=episodes, seed=seed, from_run=source)
+    a = make_agent(cfg, AgentConfig(pretrain=pretrain), rules_path=rules)
     run = Run(a, cfg, out)
     start = time.perf_counter()
     run.start(resume=True)
@@ -79,7 +85,11 @@ def main(argv=None) -> int:
     p.add_argument("--agents", nargs="+", default=["ilp", "hdqn", "sdrl"], help="agents to compare (default ilp hdqn sdrl)")
     p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2, 3, 4], help="seeds (default 0-4)")
     p.add_argument("--episodes", type=int, default=300, help="real episodes per run (default 300)")
-    p.add_argument("--map", default="train", help="room map (default train)")
+    p.add_argument("--env", default="room", help="domain (default room)")
+    p.add_argument("--world", "--map", "--layout", dest="world", default="train", help="world of the domain (default train)")
+    p.add_argument("--pretrain", type=int, default=0, help="low-level steps of option pre-training, counted in env steps (default 0)")
+    p.add_argument("--from", dest="from_dir", help="start each run from DIR/<agent>-<seed> (rules, options, subtask statistics)")
+    p.add_argument("--rules-from", help="start each ilp run from DIR/<agent>-<seed>/rules.lp (rules only)")
     p.add_argument("--out", default="runs/sample_efficiency", help="folder for the runs and the plot")
     p.add_argument("--jobs", type=int, default=1, help="runs in parallel (default 1)")
     args = p.parse_args(argv)
@@ -87,13 +97,15 @@ def main(argv=None) -> int:
     jobs = [(a, s) for a in args.agents for s in args.seeds]
     paths = {(a, s): out / f"{a}-{s}" for a, s in jobs}
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        futures = {job: pool.submit(train_one, job[0], job[1], args.episodes, args.map, str(paths[job])) for job in jobs}
+        futures = {job: pool.submit(train_one, job[0], job[1], args.episodes, args.env, args.world, str(paths[job]), args.pretrain,
+                                    str(Path(args.from_dir) / f"{job[0]}-{job[1]}") if args.from_dir else None,
+                                    str(Path(args.rules_from) / f"{job[0]}-{job[1]}" / "rules.lp") if args.rules_from else None) for job in jobs}
         for f in futures.values():
             f.result()
     from hilp.agents.train import read_metrics
 
     seconds = {job: float(read_metrics(paths[job] / "metrics.csv")[-1]["seconds"]) for job in jobs}
-    print(f"room:{args.map}, {args.episodes} real episodes, seeds {' '.join(map(str, args.seeds))}; env steps to {THRESHOLD:.0%} success over the last 20 real episodes")
+    print(f"{args.env}:{args.world}, {args.episodes} real episodes, seeds {' '.join(map(str, args.seeds))}; env steps to {THRESHOLD:.0%} success over the last 20 real episodes")
     means = {}
     for agent in args.agents:
         found, per_seed = [], []
