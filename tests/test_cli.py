@@ -219,3 +219,29 @@ def test_a_predicate_typo_suggests_the_declared_name(cli, tmp_path):
     typo.write_text("#program precondition.\nreach_room(Y) :- cur_act(X,Y), conect(X,Y).\n#program effect.\n")
     rc, _, err = cli("check", str(typo), str(shipped("room", "example.jsonl")), "--signature", "room")
     assert rc == 2 and f"{typo}:2:" in err and "did you mean connect?" in err
+
+
+def test_show_prints_rules_as_the_paper_does_with_their_comments(cli):
+    ref = str(shipped("room", "reference.lp"))
+    rc, out, err = cli("show", ref)
+    assert rc == 0, err
+    lines = out.splitlines()
+    assert lines[0] == "Preconditions:" and "Effects:" in lines
+    assert "  1: reach_room(Y) ← cur_act(X,Y) ∧ connect(X,Y)" in lines
+    assert "  3: del(has_key_color(D)) ← reach_room(X) ∧ room_has_key_color(X,C) ∧ has_key_color(D) ∧ D ≠ C" in lines
+    i = lines.index("  1: reach_room(Y) ← cur_act(X,Y) ∧ connect(X,Y)")
+    assert lines[i - 1] == "  % An open corridor leads straight to the next room."
+    rc, md, _ = cli("show", ref, "--format", "markdown")
+    assert rc == 0 and "## Preconditions" in md and "1. `visited(X) ← reach_room(X)` — Every room reached counts as visited." in md
+    rc, tex, _ = cli("show", ref, "--format", "latex")
+    assert rc == 0 and tex.startswith("\\begin{itemize}") and tex.rstrip().endswith("\\end{itemize}")
+    assert "$reach\\_room(Y) \\leftarrow cur\\_act(X,Y) \\wedge connect(X,Y)$" in tex and "D \\neq C" in tex
+
+
+def test_show_writes_negation_and_comparisons_as_symbols(cli, tmp_path):
+    rules = tmp_path / "neg.lp"
+    rules.write_text("#program precondition.\nreach_room(Y) :- cur_act(X,Y), connect(X,Y), not visited(Y).\n#program effect.\n")
+    rc, out, err = cli("show", str(rules), "--signature", "room")
+    assert rc == 0, err
+    assert "  1: reach_room(Y) ← cur_act(X,Y) ∧ connect(X,Y) ∧ ¬visited(Y)" in out.splitlines()
+    assert "Effects:" in out and "  (none)" in out
