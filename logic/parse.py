@@ -236,6 +236,8 @@ def parse_program(text: str, path: str = "<input>", *, allow_scripts: bool = Fal
                 raise UnsafeInputError(_where(path, stm.location), "#script is refused: it would run code (pass --allow-scripts to allow it)")
             result.scripts.append(str(stm))
             return
+        if kind in (ast.ASTType.ShowSignature, ast.ASTType.ShowTerm):
+            return  # for clingo's own output when a person runs the file; no part of hilp's reading
         if kind == ast.ASTType.Rule:
             clause = rule_to_clause(stm, path)
             result.parts.setdefault(current[0], []).append(clause)

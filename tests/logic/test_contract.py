@@ -151,3 +151,16 @@ def test_batched_simulation_equals_one_by_one(room_sim, seed):
         observed = state if rng.random() < 0.5 else None
         queries.append(Query(state, parse_atom(f"reach_room({rng.randint(1, n)})"), observed))
     assert room_sim.simulate_batch(queries) == [room_sim.simulate(q.state, q.subgoal, q.observed) for q in queries]
+
+
+def test_show_statements_are_accepted_and_change_nothing(tmp_path):
+    from hilp.logic.resources import shipped
+    from hilp.logic.rulefile import load_rules
+    from hilp.logic.signature import Signature
+
+    sig = Signature.from_file(shipped("room", "signature.lp"))
+    plain = shipped("room", "reference.lp")
+    shown = tmp_path / "shown.lp"
+    shown.write_text("#show reach_room/1.\n" + plain.read_text() + "#show visited/1.\n#show has_key_color(C) : has_key_color(C).\n")
+    a, b = load_rules(plain, sig), load_rules(shown, sig)
+    assert (a.precondition, a.effect) == (b.precondition, b.effect)
