@@ -57,12 +57,13 @@ def add_allow_scripts(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def add_rule_query(parser: argparse.ArgumentParser, subgoal_help: str, *, subgoal: bool = True) -> None:
+def add_rule_query(parser: argparse.ArgumentParser, subgoal_help: str, *, subgoal: bool = True, observed: bool = True) -> None:
     """RULES, --state, and (for one-step commands) --subgoal and --observed; plus --signature and --allow-scripts."""
     parser.add_argument("rules", metavar="RULES", help="rule file (.lp)")
     parser.add_argument("--state", required=True, metavar="FACTS", help="the current state: ASP facts, or @file.lp")
     if subgoal:
         parser.add_argument("--subgoal", required=True, metavar="ATOM", help=subgoal_help)
+    if subgoal and observed:
         parser.add_argument("--observed", metavar="FACTS", help="what is observed on arrival (properties of S'); default: the properties known in the state")
     add_signature(parser)
     add_allow_scripts(parser)
