@@ -52,7 +52,7 @@ hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as ato
     registration after 1000 steps (``gym.make(..., max_episode_steps=N)`` changes it).
 
     ## Arguments
-    - ``layout``: ``"train"`` (4 circles: red, yellow, grey, black), ``"test1"`` (8 circles in those
+    - ``layout`` (or ``map``, the name ``hilp/Room-v0`` uses): ``"train"`` (4 circles: red, yellow, grey, black), ``"test1"`` (8 circles in those
       colours), ``"test2"`` (6 circles: those and green, blue) or the path of a layout JSON file.
     - ``render_mode``: ``None`` or ``"rgb_array"``.
     - ``option_budget``: T_s, the steps within which ``connect(X,Y)`` says the oracle arrives (300).
@@ -77,7 +77,10 @@ hold (``("visited_red", "visited_yellow", ...)``; :attr:`goal` holds them as ato
         step_reward: float = -0.01,
         success_reward: float = 10.0,
         params: RobotParams = RobotParams(),
+        map: Optional[Union[str, Layout]] = None,
     ):
+        if map is not None:  # the name hilp/Room-v0 uses, as `hilp --map` is an alias of `--layout`
+            layout = map
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
         self.layout = load_layout(layout)

@@ -160,3 +160,12 @@ def test_actions_are_clipped():
         oa = a.step(np.array([5.0, -9.0], dtype=np.float32))[0]
         ob = b.step(np.array([1.0, -1.0], dtype=np.float32))[0]
     assert np.array_equal(oa, ob)
+
+
+def test_map_is_accepted_for_layout_as_the_room_env_names_it():
+    import gymnasium as gym
+
+    import hilp.envs  # noqa: F401
+
+    env = gym.make("hilp/RobotNav-v0", map="test2")
+    assert env.unwrapped.layout.name == "test2" and env.unwrapped.n == 6
