@@ -19,7 +19,6 @@ Nothing here imports torch: ``hilp record`` runs without it.
 
 from __future__ import annotations
 
-import logging
 from importlib import metadata
 from pathlib import Path
 from typing import Any, Callable, ClassVar, NamedTuple, Optional, Protocol, runtime_checkable
@@ -29,8 +28,6 @@ import numpy as np
 from hilp.logic.errors import InputError
 from hilp.logic.signature import Signature
 from hilp.logic.terms import Atom
-
-log = logging.getLogger(__name__)
 
 GROUP = "hilp.domains"
 """The entry point group a package adds domains through: ``name = "module:DomainClass"``."""

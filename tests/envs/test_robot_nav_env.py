@@ -163,9 +163,5 @@ def test_actions_are_clipped():
 
 
 def test_map_is_accepted_for_layout_as_the_room_env_names_it():
-    import gymnasium as gym
-
-    import hilp.envs  # noqa: F401
-
     env = gym.make("hilp/RobotNav-v0", map="test2")
     assert env.unwrapped.layout.name == "test2" and env.unwrapped.n == 6
