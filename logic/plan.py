@@ -66,52 +66,40 @@ def _object_order(c: Const):
     return (0, c.value, "", False) if isinstance(c.value, int) else (1, 0, str(c.value), c.string)
 
 
-def encoding(rules: RuleFile, signature: Signature) -> str:
-    """The horizon-independent part of the planning program (facts and horizon come separately)."""
+def _step_rules(rules: RuleFile, signature: Signature, t: str, world=None) -> list:
+    """The rules from state ``t`` to state ``t+1``: the tagged parts, one subgoal chosen, its
+    precondition checked, the next state built. ``t`` is the variable ``T`` ranging over ``step(T)``
+    (one program for every step) or the constant ``t`` of a ``#program step(t).`` part."""
     sub = signature.subgoal
+    guard = ", step(T)" if t == "T" else ""
     lines = [
-        encode.tagged(rules.precondition, _PRE),
-        encode.tagged(rules.effect, _EFF),
-        f"{encode.WORLD}(T) :- step(T).",
-        "1 { act(T,G) : offer(G) } 1 :- step(T).",
-        "pre(T,A) :- holds(T,A), step(T).",
-        f"pre(T,{CUR_ACT}(X,Y)) :- cur(T,{sub.name}(X)), act(T,{sub.name}(Y)).",
-        ":- act(T,G), not pre(T,G).",
-        "eff(T,A) :- holds(T,A), step(T).",
-        "eff(T,G) :- act(T,G).",
-        "cur(T+1,G) :- act(T,G).",
-        f"holds(T+1,A) :- holds(T,A), step(T), not eff(T,{DEL}(A)).",
+        encode.tagged(rules.precondition, _PRE, world=world),
+        encode.tagged(rules.effect, _EFF, world=world),
+        f"{encode.WORLD}({t}) :- step(T)." if guard else f"{encode.WORLD}({t}).",
+        f"1 {{ act({t},G) : offer(G) }} 1 :- step(T)." if guard else f"1 {{ act({t},G) : offer(G) }} 1.",
+        f"pre({t},A) :- holds({t},A){guard}.",
+        f"pre({t},{CUR_ACT}(X,Y)) :- cur({t},{sub.name}(X)), act({t},{sub.name}(Y)).",
+        f":- act({t},G), not pre({t},G).",
+        f"eff({t},A) :- holds({t},A){guard}.",
+        f"eff({t},G) :- act({t},G).",
+        f"cur({t}+1,G) :- act({t},G).",
+        f"holds({t}+1,A) :- holds({t},A){guard}, not eff({t},{DEL}(A)).",
     ]
     for e in signature.events:
         pat = encode.pattern(e.name, e.arity)
-        lines.append(f"holds(T+1,{pat}) :- eff(T,{pat}), step(T), not holds(T,{pat}).")
-    lines += ["#show act/2."]
-    return "\n".join(lines) + "\n"
+        lines.append(f"holds({t}+1,{pat}) :- eff({t},{pat}){guard}, not holds({t},{pat}).")
+    return lines
+
+
+def encoding(rules: RuleFile, signature: Signature) -> str:
+    """The horizon-independent part of the planning program (facts and horizon come separately)."""
+    return "\n".join(_step_rules(rules, signature, "T") + ["#show act/2."]) + "\n"
 
 
 def steps_encoding(rules: RuleFile, signature: Signature) -> str:
     """:func:`encoding` as parts grounded one step at a time: ``#program step(t).`` holds the rules
     of step t (from state t to state t+1); the horizon's goal test is :func:`goal_part`."""
-    sub = signature.subgoal
-    t = Const("t")  # the part's parameter
-    lines = [
-        "#program step(t).",
-        encode.tagged(rules.precondition, _PRE, world=t),
-        encode.tagged(rules.effect, _EFF, world=t),
-        f"{encode.WORLD}(t).",
-        "1 { act(t,G) : offer(G) } 1.",
-        "pre(t,A) :- holds(t,A).",
-        f"pre(t,{CUR_ACT}(X,Y)) :- cur(t,{sub.name}(X)), act(t,{sub.name}(Y)).",
-        ":- act(t,G), not pre(t,G).",
-        "eff(t,A) :- holds(t,A).",
-        "eff(t,G) :- act(t,G).",
-        "cur(t+1,G) :- act(t,G).",
-        f"holds(t+1,A) :- holds(t,A), not eff(t,{DEL}(A)).",
-    ]
-    for e in signature.events:
-        pat = encode.pattern(e.name, e.arity)
-        lines.append(f"holds(t+1,{pat}) :- eff(t,{pat}), not holds(t,{pat}).")
-    return "\n".join(lines) + "\n"
+    return "\n".join(["#program step(t)."] + _step_rules(rules, signature, "t", world=Const("t"))) + "\n"
 
 
 def goal_part(goal: Sequence[Atom], signature: Signature, k: int) -> str:
