@@ -17,7 +17,7 @@ from typing import Optional, Sequence
 from hilp import __version__
 
 # The order `hilp --help` lists subcommands in; any other module of hilp.commands comes after.
-ORDER = ("induce", "check", "lint", "show", "diff", "simulate", "export", "plan", "explain", "record", "render", "train", "demo")
+ORDER = ("induce", "check", "lint", "show", "diff", "simulate", "export", "plan", "explain", "record", "render", "train", "sweep", "report", "eval", "demo")
 
 
 def command_names() -> list[str]:
