@@ -145,6 +145,10 @@ class Hierarchy:
         """The current rule file as text, for ``DIR/rules.lp`` (None: this agent has none)."""
         return None
 
+    def current_rules(self):
+        """The current rule file (a :class:`hilp.logic.rulefile.RuleFile`; None: this agent has none)."""
+        return None
+
     @property
     def n_rules(self) -> int:
         return 0

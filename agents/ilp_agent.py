@@ -63,10 +63,14 @@ class ILPAgent(Hierarchy):
 
     name = "ilp"
 
-    def __init__(self, domain, config: AgentConfig = AgentConfig(), seed: int = 0, ilp: ILPConfig = ILPConfig(), rules: Optional[RuleFile] = None):
+    def __init__(self, domain, config: AgentConfig = AgentConfig(), seed: int = 0, ilp: ILPConfig = ILPConfig(), rules: Optional[RuleFile] = None,
+                 rules_text: Optional[str] = None):
+        """``rules``: the rule file to start from; ``rules_text``: the text it was read from, whose
+        comments and clause order the run's ``rules.lp`` keeps for the clauses it keeps."""
         super().__init__(domain, config, seed)
         self.ilp = ilp
-        self.model = RuleModel(domain.signature, rules, ilp.model, seed)
+        self.model = RuleModel(domain.signature, rules, ilp.model, seed, rules_text)
+        self.rules_from: Optional[str] = None  # the start file's path, for the header of DIR/rules.lp
         self.model_episodes_played = 0
         self.tries: dict = {}  # (state key, subgoal) -> real attempts, for the frontier
         self.entered: dict = {}  # subgoal -> real transitions that achieved it
@@ -153,6 +157,9 @@ class ILPAgent(Hierarchy):
 
     def rules_text(self) -> Optional[str]:
         return self.model.text
+
+    def current_rules(self) -> Optional[RuleFile]:
+        return self.model.rules
 
     @property
     def n_rules(self) -> int:

@@ -15,7 +15,10 @@ rule can explain — only every ``refit_gap`` episodes.
 Predictions (:meth:`RuleModel.predict`) always come from the current ``.lp`` rules through
 :class:`hilp.logic.simulate.Simulator` — never from a Python copy of the dynamics — and are cached
 per rule file. A model started from a given file (``--rules``, transfer) keeps it as long as it
-explains what happens; once it does not, it is re-learned from the buffer like any other.
+explains what happens; once it does not, it is re-learned from the buffer like any other. Its text
+(:attr:`RuleModel.text`, what ``DIR/rules.lp`` holds) keeps the start file's writing: every
+clause still in the rules is printed as that file wrote it — its lines, the comments above it, in
+its order — and learned clauses follow (:func:`hilp.logic.rulefile.render_keeping`).
 """
 
 from __future__ import annotations
@@ -26,7 +29,7 @@ from typing import Iterable, Optional
 
 from hilp.logic.check import next_state_ok, precondition_ok
 from hilp.logic.fileio import atomic_write_text
-from hilp.logic.rulefile import RuleFile, render, rules_from_text
+from hilp.logic.rulefile import RuleFile, render, render_keeping, rules_from_text, source_blocks
 from hilp.logic.signature import Signature
 from hilp.logic.simulate import Prediction, Query, Simulator
 from hilp.logic.transitions import Transition, transition_from_json
@@ -52,8 +55,11 @@ def learn_rules(transitions: list, signature: Signature, seed: int) -> RuleFile:
 class RuleModel:
     """B, the current rules and their simulator; re-learned when a transition is unexplained."""
 
-    def __init__(self, signature: Signature, rules: Optional[RuleFile] = None, config: ModelConfig = ModelConfig(), seed: int = 0):
+    def __init__(self, signature: Signature, rules: Optional[RuleFile] = None, config: ModelConfig = ModelConfig(), seed: int = 0,
+                 start_text: Optional[str] = None):
         self.signature = signature
+        self.start_text = start_text  # the text of the file ``rules`` was read from, whose writing the model's text keeps
+        self.start_scripts = rules is not None and bool(rules.scripts)  # it was read with --allow-scripts
         self.config = config
         self.seed = seed
         self.counts: dict = {}  # Transition (without episode/env/line) -> how many times seen
@@ -65,7 +71,9 @@ class RuleModel:
 
     def _set_rules(self, rules: RuleFile, text: Optional[str] = None) -> None:
         self.rules = rules
-        self.text = render(rules) if text is None else text  # as learned, with the learner's comments
+        if text is None:  # as learned, with the learner's comments; clauses of the start file as it wrote them
+            text = render(rules) if self.start_text is None else render_keeping(self.start_text, rules, path=rules.path, allow_scripts=self.start_scripts)
+        self.text = text
         self.simulator = Simulator(rules, self.signature)
         self._cache: dict = {}
 
@@ -150,6 +158,7 @@ class RuleModel:
     def to_json(self) -> dict:
         return {
             "rules": self.text,
+            "start_text": self.start_text,
             "buffer": [[t.to_json(), n] for t, n in self.counts.items()],
             "pending": self.pending,
             "pending_successes": self.pending_successes,
@@ -158,6 +167,12 @@ class RuleModel:
         }
 
     def load_json(self, d: dict) -> None:
+        start = d.get("start_text")
+        if start is not None:
+            if not isinstance(start, str):
+                raise ValueError("start_text must be a string")
+            source_blocks(start, "<checkpoint start file>")  # read as any rule file: no scripts, no #include
+        self.start_text, self.start_scripts = start, False
         self._set_rules(rules_from_text(d["rules"], self.signature, "<checkpoint rules>"), d["rules"])
         self.counts = {transition_from_json(obj, self.signature, Where("<checkpoint>")): n for obj, n in d["buffer"]}
         self.pending, self.pending_successes = d["pending"], d["pending_successes"]

@@ -35,6 +35,7 @@ import torch
 
 from hilp.logic.errors import HilpError, InputError
 from hilp.logic.fileio import atomic_open, atomic_write_text
+from hilp.logic.rulefile import signature_header
 
 from .hierarchy import AgentConfig, EpisodeResult
 
@@ -77,15 +78,19 @@ def _new_agent(cfg: TrainConfig, agent_cfg: AgentConfig, ilp_cfg, rules_path, do
         if cfg.agent == "ilp" and run_rules.is_file():
             rules_path = str(run_rules)
     domain = make(cfg.env, cfg.world, domain_settings)
-    rules = None
+    rules = text = None
     if rules_path is not None:
-        from hilp.logic.rulefile import load_rules
+        from hilp.logic.fileio import read_text
+        from hilp.logic.rulefile import rules_from_text
 
-        rules = load_rules(rules_path, domain.signature)
+        text = read_text(Path(rules_path), "rule file")
+        rules = rules_from_text(text, domain.signature, str(rules_path))
     if cfg.agent == "ilp":
         from .ilp_agent import ILPAgent, ILPConfig
 
-        return ILPAgent(domain, agent_cfg, cfg.seed, ilp_cfg or ILPConfig(), rules)
+        agent = ILPAgent(domain, agent_cfg, cfg.seed, ilp_cfg or ILPConfig(), rules, text)
+        agent.rules_from = None if rules_path is None else str(Path(rules_path).resolve())
+        return agent
     if rules is not None:
         raise InputError("--rules", f"only the ilp agent starts from a rule file, not {cfg.agent!r}")
     if cfg.agent == "hdqn":
@@ -111,6 +116,7 @@ class Run:
         self.transitions = 0
         self.seconds = 0.0
         self.recent: list = []
+        self._rules_before = None  # the rules as last written, for rule-changes.txt
 
     # -- files -----------------------------------------------------------------------------------
     @property
@@ -155,14 +161,51 @@ class Run:
         self.recent = state["recent"]
         _truncate_lines(self.metrics_path, self.rows + 1)
         _truncate_lines(self.log_path, self.transitions)
+        _trim_rule_changes(self.changes_path, self.agent.real_episodes)
+        self._rules_before = self.agent.current_rules()
         log.info("resumed %s after real episode %d", self.out, self.agent.real_episodes)
+
+    @property
+    def changes_path(self) -> Path:
+        return self.out / "rule-changes.txt"
 
     def _write_rules(self) -> None:
         text = self.agent.rules_text()
-        if text is not None:
-            header = (f"% Rules learned by hilp train --agent {self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}, after {self.agent.real_episodes} real episodes.\n"
-                      f"% signature: {self.cfg.env}\n")
-            atomic_write_text(self.out / "rules.lp", header + text)
+        if text is None:
+            return
+        start = getattr(self.agent, "rules_from", None)
+        header = (f"% Rules learned by hilp train --agent {self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}, after {self.agent.real_episodes} real episodes.\n"
+                  + (f"% Started from the rule file {start}.\n" if start else "")
+                  + "".join(f"% {line}\n" for line in signature_header(self.cfg.env, self.agent.domain.signature.path).splitlines()))
+        atomic_write_text(self.out / "rules.lp", header + text)
+        self._log_rule_changes()
+
+    def _log_rule_changes(self) -> None:
+        """Append to ``rule-changes.txt`` what changed in the rules since they were last written,
+        clause by clause as ``hilp diff`` prints it (modulo variable names and body order)."""
+        from hilp.logic.rulefile import compare_rules
+
+        rules = self.agent.current_rules()
+        before, self._rules_before = self._rules_before, rules
+        if rules is None:
+            return
+        if before is None:
+            if not self.changes_path.exists():
+                start = getattr(self.agent, "rules_from", None)
+                n = len(rules.precondition) + len(rules.effect)
+                atomic_write_text(self.changes_path, f"% rule changes of this run, by real episode; started from {start} ({n} clauses)\n"
+                                  if start else "% rule changes of this run, by real episode; started with no rules\n")
+            return
+        diff = compare_rules(before, rules)
+        if not any(a or b for a, b, _ in diff.values()):
+            return
+        lines = [f"after real episode {self.agent.real_episodes} ({self.agent.env_steps} env steps): "
+                 + "; ".join(f"{part} +{len(b)} -{len(a)}" for part, (a, b, _) in diff.items())]
+        for part, (only_before, only_after, _) in diff.items():
+            lines += [f"- {part}: {_clause_line(c)}" for c in only_before]
+            lines += [f"+ {part}: {_clause_line(c)}" for c in only_after]
+        with self.changes_path.open("a", encoding="utf-8") as h:
+            h.write("\n".join(lines) + "\n")
 
     def _checkpoint(self) -> None:
         n = self.agent.real_episodes
@@ -298,6 +341,27 @@ def _check_schema(value, schema, path: str, key: str) -> None:
             raise InputError(path, f"{where} must be {names}, got {value!r:.40}")
         if isinstance(value, (int, float)) and not isinstance(value, bool) and value < 0:
             raise InputError(path, f"{where} must not be negative, got {value}")
+
+
+def _clause_line(c) -> str:
+    from hilp.logic.terms import Clause
+
+    return str(Clause(c.head, c.body))
+
+
+def _trim_rule_changes(path: Path, episodes: int) -> None:
+    """Drop the blocks of ``rule-changes.txt`` logged after real episode ``episodes`` (by a run
+    killed between its log and its checkpoint, replayed on resume)."""
+    if not path.exists():
+        return
+    keep, dropping = [], False
+    for line in path.read_text(encoding="utf-8").splitlines(keepends=True):
+        m = re.match(r"after real episode (\d+) ", line)
+        if m:
+            dropping = int(m.group(1)) > episodes
+        if not dropping:
+            keep.append(line)
+    atomic_write_text(path, "".join(keep))
 
 
 def _first_line(err: BaseException) -> str:

@@ -199,7 +199,7 @@ def parse_statements(text: str, path: str, *, allow_scripts: bool = False, on_st
     except _Stop:
         raise refused[0] from None
     except RuntimeError:
-        raise _clingo_error(messages, path) from None
+        raise _clingo_error(messages, path, text) from None
     return statements
 
 
@@ -207,14 +207,37 @@ class _Stop(Exception):
     """Ends clingo's parse from inside the statement callback."""
 
 
-def _clingo_error(messages: list[str], path: str) -> InputError:
-    """clingo's first message (``<string>:L:C-C2: error: ...``) as an error at path:L:C."""
+def _clingo_error(messages: list[str], path: str, text: str = "") -> InputError:
+    """clingo's first message (``<string>:L:C-C2: error: ...``) as an error at path:L:C; an
+    unexpected token that starts a line after a line ending without a period is reported as the
+    missing period, at the end of that line."""
     if not messages:
         return InputError(path, "syntax error")
     head, _, rest = messages[0].strip().partition(": error: ")
     m = re.match(r"<string>:(\d+):(\d+)", head)
     where = Where(path, int(m.group(1)), int(m.group(2))) if m else Where(path)
-    return InputError(where, " ".join(rest.split()) or messages[0].strip())
+    message = " ".join(rest.split()) or messages[0].strip()
+    if message.startswith("syntax error, unexpected") and where.column is not None:
+        end = _line_without_period(text, where)
+        if end is not None:
+            return InputError(Where(path, *end), f"syntax error: missing '.' at the end of this rule (clingo: {message} at {where.line}:{where.column})")
+    return InputError(where, message)
+
+
+def _line_without_period(text: str, where: Where) -> Optional[tuple]:
+    """(line, column just after its last code character) of the code line before ``where``, when
+    that line is an earlier one and does not end with a period; None otherwise."""
+    lines = text.splitlines()
+    if not 1 <= where.line <= len(lines):
+        return None
+    before = lines[: where.line - 1] + [lines[where.line - 1][: where.column - 1]]
+    for n in range(len(before) - 1, -1, -1):
+        code = before[n].split("%", 1)[0].rstrip()
+        if code:
+            if n + 1 == where.line or code.endswith("."):
+                return None
+            return n + 1, len(code) + 1
+    return None
 
 
 def parse_program(text: str, path: str = "<input>", *, allow_scripts: bool = False) -> ParsedText:

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import Optional
 
 from hilp.logic.errors import HilpError, InputError
 from hilp.logic.parse import parse_program
-from hilp.logic.rulefile import RuleFile, load_rules
+from hilp.logic.rulefile import SIGNATURE_HASH, RuleFile, load_rules, signature_hash
 from hilp.logic.signature import Signature
 
 SEED_MAX = 2**32 - 1
@@ -152,25 +153,34 @@ def signature_path(rules_path: str, given: Optional[str] = None) -> Path:
     beside = Path(rules_path).with_name("signature.lp")
     if beside.is_file():
         return beside
-    spec = _header_signature(Path(rules_path))
+    spec, digest = _header_signature(Path(rules_path))
     if spec is not None:
-        return resolve_signature(spec, f"{rules_path}: its header's signature line", Path(rules_path).parent)
+        path = resolve_signature(spec, f"{rules_path}: its header's signature line", Path(rules_path).parent)
+        if digest is not None and digest != signature_hash(path):
+            print(f"{rules_path}: warning: the signature {path} has changed since these rules were written "
+                  f"(sha256 {digest[:12]}… in the header); pass --signature to choose one", file=sys.stderr)
+        return path
     raise InputError(str(rules_path), f"no signature: pass --signature SIG (a file or a domain name), put signature.lp beside the rule file, or name it in the header ('{SIGNATURE_LINE}SIG')")
 
 
-def _header_signature(path: Path, max_lines: int = 40) -> Optional[str]:
-    """The SPEC of the first ``% signature: SPEC`` line among the file's leading comments."""
+def _header_signature(path: Path, max_lines: int = 40) -> tuple:
+    """(SPEC, sha256) of the first ``% signature: SPEC`` line among the file's leading comments and
+    the ``% signature-sha256: HEX`` line after it (None where there is none)."""
+    spec = digest = None
     try:
         with path.open("r", encoding="utf-8", errors="replace") as h:
             for _ in range(max_lines):
                 line = h.readline(4096)
                 if not line or not line.startswith("%"):
-                    return None
-                if line.startswith(SIGNATURE_LINE):
-                    return line[len(SIGNATURE_LINE):].strip() or None
+                    break
+                if spec is None and line.startswith(SIGNATURE_LINE):
+                    spec = line[len(SIGNATURE_LINE):].strip() or None
+                elif spec is not None and line.startswith("% " + SIGNATURE_HASH):
+                    digest = line[len(SIGNATURE_HASH) + 2:].strip().lower() or None
+                    break
     except OSError:
-        return None
-    return None
+        return None, None
+    return spec, digest
 
 
 def read_facts(spec: str, what: str = "--state"):

@@ -28,21 +28,11 @@ def add_arguments(p) -> None:
     add_allow_scripts(p)
 
 
-def clause_key(clause) -> str:
-    """The text of ``clause`` with its variables renamed and its body ordered canonically."""
-    from hilp.logic.refinement import canonical
-
-    return str(canonical(clause))
-
-
 def compare(a, b) -> dict:
     """``{part: (only in a, only in b, shared count)}``, clauses in file order."""
-    out = {}
-    for part in ("precondition", "effect"):
-        ka = {clause_key(c): c for c in a.part(part)}
-        kb = {clause_key(c): c for c in b.part(part)}
-        out[part] = ([c for k, c in ka.items() if k not in kb], [c for k, c in kb.items() if k not in ka], len(ka.keys() & kb.keys()))
-    return out
+    from hilp.logic.rulefile import compare_rules
+
+    return compare_rules(a, b)
 
 
 def run(args) -> int:

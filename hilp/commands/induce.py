@@ -38,10 +38,10 @@ def run(args) -> int:
 
     from tqdm import tqdm
 
-    from hilp.commands._common import SIGNATURE_LINE, resolve_signature
+    from hilp.commands._common import resolve_signature
     from hilp.learner.induce import Settings, induce
     from hilp.logic.fileio import check_output
-    from hilp.logic.rulefile import write_rules
+    from hilp.logic.rulefile import signature_header, write_rules
     from hilp.logic.signature import Signature
     from hilp.logic.transitions import read_log
 
@@ -67,7 +67,7 @@ def run(args) -> int:
     header = (
         f"Transition rules learned by `hilp induce` from {args.log} ({len(transitions)} transitions),\n"
         f"seed {args.seed}. Contract: docs/rule-files.md.\n"
-        f"{SIGNATURE_LINE[2:]}{signature.resolve()}\n"
+        f"{signature_header(str(signature.resolve()), signature)}"
         "Each clause: its weight, and the positives it covers / the negatives it wrongly covers in the log."
     )
     write_rules(args.output, result.rules, header)

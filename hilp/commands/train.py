@@ -9,8 +9,10 @@ HELP = "train a hierarchical agent (ilp, hdqn or sdrl) and write metrics, rules,
 DESCRIPTION = """\
 Trains an agent for N real episodes and writes into DIR: metrics.csv (one row per episode, real or
 model: cumulative environment steps, success, return, subtask success rate, ...), transitions.jsonl
-(every real transition), rules.lp (the current learned rules; ilp only), curve.png (the learning
-curve) and a checkpoint after every episode. --resume continues a run that was stopped.
+(every real transition), rules.lp (the current learned rules; ilp only), rule-changes.txt (each
+change of the rules, clause by clause; ilp only), curve.png (the learning curve) and a checkpoint
+after every episode. --resume continues a run that was stopped. With --rules FILE, rules.lp names
+FILE and prints every clause still taken from it as FILE wrote it (its comments, lines and order).
 
 agents:
   ilp   the paper's method (Algorithm 1): options, a rule model learned by ILP from real
@@ -94,7 +96,7 @@ def run(args) -> int:
     for given in [args.rules, *world_inputs(world)]:
         if given is not None and Path(given).resolve().parent == out.resolve():
             name = Path(given).name
-            if name in ("rules.lp", "transitions.jsonl", "metrics.csv", "checkpoint.json", "curve.png") or name.startswith("checkpoint-"):
+            if name in ("rules.lp", "rule-changes.txt", "transitions.jsonl", "metrics.csv", "checkpoint.json", "curve.png") or name.startswith("checkpoint-"):
                 raise OutputError(f"{given}: is an input, and the run in {args.out} writes its {name}; choose another --out")
     cfg = TrainConfig(env=args.env, world=world, agent=args.agent, episodes=args.episodes, seed=args.seed, from_run=args.from_run)
     agent_cfg = config_from_arguments(args, AgentConfig, "")
