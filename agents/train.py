@@ -107,11 +107,14 @@ def _new_agent(cfg: TrainConfig, agent_cfg: AgentConfig, ilp_cfg, rules_path, do
 class Run:
     """A training run writing into ``out``; :meth:`train` plays real episodes up to ``cfg.episodes``."""
 
-    def __init__(self, agent, cfg: TrainConfig, out, settings: Optional[dict] = None):
+    def __init__(self, agent, cfg: TrainConfig, out, settings: Optional[dict] = None, tensorboard: bool = False):
+        from .runlog import EpisodeLog
+
         self.agent = agent
         self.cfg = cfg
         self.out = Path(out)
         self.settings = settings or {}
+        self.episode_log = EpisodeLog(self.out, tensorboard)  # episodes.csv, model_episodes.csv, TensorBoard
         self.rows = 0
         self.transitions = 0
         self.seconds = 0.0
@@ -137,6 +140,7 @@ class Run:
             raise HilpError(f"{self.out}: holds a run already; pass --resume to continue it or choose another --out")
         with atomic_open(self.metrics_path) as h:
             h.write(",".join(COLUMNS) + "\n")
+        self.episode_log.start()
         atomic_write_text(self.log_path, "")
         self._write_rules()
 
@@ -161,6 +165,7 @@ class Run:
         self.recent = state["recent"]
         _truncate_lines(self.metrics_path, self.rows + 1)
         _truncate_lines(self.log_path, self.transitions)
+        self.episode_log.resume(self.agent.real_episodes, self.rows - self.agent.real_episodes)
         _trim_rule_changes(self.changes_path, self.agent.real_episodes)
         self._rules_before = self.agent.current_rules()
         log.info("resumed %s after real episode %d", self.out, self.agent.real_episodes)
@@ -222,13 +227,16 @@ class Run:
                 old.unlink(missing_ok=True)
 
     def _log(self, results: list, seconds: float) -> None:
+        rows = []
         with self.metrics_path.open("a", encoding="utf-8", newline="") as h:
             w = csv.writer(h)
             for r in results:
                 if not r.model:
                     self.recent = (self.recent + [int(r.success)])[-WINDOW:]
-                w.writerow(self._row(r, seconds))
+                rows.append(self._row(r, seconds))
+                w.writerow(rows[-1])
                 self.rows += 1
+        self.episode_log.write([dict(zip(COLUMNS, row), episode_steps=r.env_steps) for row, r in zip(rows, results)])
         with self.log_path.open("a", encoding="utf-8") as h:
             for r in results:
                 for t in r.transitions:
@@ -386,17 +394,22 @@ def read_metrics(path) -> list:
 
 
 def plot_curve(metrics_path, png_path, title: str = "") -> None:
-    """Success over the last 20 real episodes against environment steps."""
+    """Success over the last 20 real episodes against environment steps, from the 20th real episode
+    on (a window never averages fewer episodes than it says), and the subtask success rate."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     rows = [r for r in read_metrics(metrics_path) if r["model_episode"] == "0"]
+    full = [r for r in rows if int(r["real_episode"]) >= WINDOW]
     fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.plot([int(r["env_steps"]) for r in rows], [float(r["success_rate_20"]) for r in rows], label="success (last 20 real episodes)")
-    ax.plot([int(r["env_steps"]) for r in rows], [float(r["subtask_success_rate"]) for r in rows], label="subtask success rate", alpha=0.6)
-    ax.set_xlabel("environment steps")
+    ax.plot([int(r["env_steps"]) for r in full], [float(r["success_rate_20"]) for r in full], label=f"success over the last {WINDOW} real episodes")
+    ax.plot([int(r["env_steps"]) for r in rows], [float(r["subtask_success_rate"]) for r in rows], label="subtask success rate (last 20 trials of each subtask)", alpha=0.6)
+    if not full:
+        ax.text(0.5, 0.5, f"success is drawn from real episode {WINDOW} on", transform=ax.transAxes, ha="center", fontsize=8, color="grey")
+    ax.set_xlabel("environment steps (cumulative, every option step)")
+    ax.set_ylabel("rate")
     ax.set_ylim(-0.02, 1.02)
     ax.set_title(title, fontsize=9)
     ax.legend(fontsize=8, loc="lower right")

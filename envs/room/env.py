@@ -65,8 +65,9 @@ class RoomEnv(gym.Env):
     The current room is the last room whose 3×3 interior the robot stood in; on a corridor cell
     the robot is still in it (the corridor lies on the block's edge).
 
-    ``info`` from ``reset`` and ``step``: ``"goal"``, the task's goal atom as text, and ``"room"``,
-    the current room.
+    ``info`` from ``reset`` and ``step``: ``"goal"``, the task's goal atom as text, ``"room"``,
+    the current room, and ``"is_success"``, whether the target room has been reached (as robot
+    navigation's, and as Stable-Baselines3's success-rate logging reads it).
 
     ## Rewards
 
@@ -86,7 +87,7 @@ class RoomEnv(gym.Env):
 
     ## Version History
 
-    - v0: initial version.
+    - v0: initial version; ``info["is_success"]`` added later (no change to observations or rewards).
     """
 
     metadata = {"render_modes": ["rgb_array", "ansi"], "render_fps": 8}
@@ -138,7 +139,7 @@ class RoomEnv(gym.Env):
                 reward += REWARD_TARGET
                 terminated = True
         self._terminated = self._terminated or terminated
-        return self._get_obs(), reward, terminated, False, {"goal": self._goal_text, "room": self._room}
+        return self._get_obs(), reward, terminated, False, self._get_info()
 
     def render(self):
         if self.render_mode is None:
@@ -163,7 +164,7 @@ class RoomEnv(gym.Env):
         return obs
 
     def _get_info(self) -> dict:
-        return {"goal": self._goal_text, "room": self._room}
+        return {"goal": self._goal_text, "room": self._room, "is_success": self._terminated}
 
     def _set(self, s: RoomState) -> None:
         self._cell, self._room, self._held, self._visited, self._terminated = s

@@ -52,6 +52,10 @@ def add_arguments(p) -> None:
     p.add_argument("--from", dest="from_run", metavar="RUN", help="transfer of rules, options and subtask statistics: start from the finished run in folder RUN (same --env; the ilp agent takes RUN/rules.lp)")
     p.add_argument("--resume", action="store_true", help="continue the run in DIR from its last checkpoint")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    from hilp.agents.runlog import config_action
+
+    p.add_argument("--config", action=config_action(), metavar="FILE", help="take the settings of a configuration file (a run's config.json); flags on the command line win")
+    p.add_argument("--tensorboard", action="store_true", help="also write TensorBoard event files into DIR/tb (needs pip install 'hilp[tensorboard]')")
     add_config_arguments(p, AgentConfig, "", "hierarchy")
     add_config_arguments(p, ILPConfig, "ilp", "ilp agent")
     add_config_arguments(p, SDRLConfig, "sdrl", "sdrl agent")
@@ -109,8 +113,17 @@ def run(args) -> int:
         agent = make_agent(cfg, agent_cfg, ilp_cfg, args.rules, settings, sdrl_cfg)
     except UnsafeInputError as err:  # train has no --allow-scripts: it never runs a rule file's code
         raise UnsafeInputError(err.where, err.message.replace("(pass --allow-scripts to allow it)", "(hilp train never loads rule files that use it)")) from None
-    run = Run(agent, cfg, args.out)
+    from hilp.agents import runlog
+
+    if args.tensorboard:
+        runlog.check_tensorboard()
+    run = Run(agent, cfg, args.out, tensorboard=args.tensorboard)
+    fresh = not (args.resume and (Path(args.out) / "checkpoint.json").exists())
     run.start(args.resume)
+    if fresh or not (Path(args.out) / "config.json").exists():
+        local = lambda p: str(Path(p).resolve()) if p is not None and Path(p).exists() else p  # noqa: E731 (files: absolute, so the config works from anywhere)
+        top = {"env": cfg.env, "world": local(cfg.world), "agent": cfg.agent, "episodes": cfg.episodes, "seed": cfg.seed, "rules": local(args.rules), "from": local(args.from_run)}
+        runlog.write_config(args.out, runlog.resolved(top, [("", agent_cfg), ("ilp", ilp_cfg), ("sdrl", sdrl_cfg), (_prefix(args.env), settings)]))
     bar = None
     if not args.no_progress:
         from tqdm import tqdm
@@ -137,6 +150,7 @@ def run(args) -> int:
     try:
         run.train(progress)
     finally:
+        run.episode_log.close()
         if bar is not None:
             bar.close()
     print(f"{cfg.agent} on {cfg.env}:{cfg.world}: {agent.real_episodes} real episodes, {agent.env_steps} env steps, "
