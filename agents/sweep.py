@@ -76,9 +76,7 @@ def command(cell: Cell, out: Path) -> list:
 def prepare(sweep: Sweep, out: Path) -> list:
     """Write ``sweep.json`` and every cell's ``cell.json``; refuse a folder whose cells ran with
     other settings. The cells still to run, in order."""
-    out.mkdir(parents=True, exist_ok=True)
-    todo = []
-    for cell in sweep.cells:
+    for cell in sweep.cells:  # every check first: a refused sweep writes nothing
         folder = out / cell.dir
         spec = folder / "cell.json"
         mine = cell.to_json()
@@ -91,8 +89,11 @@ def prepare(sweep: Sweep, out: Path) -> list:
                 raise OutputError(f"{folder}: was run with other settings ({_diff(old, mine)}); choose another --out or remove it")
         elif folder.exists() and any(folder.iterdir()):
             raise OutputError(f"{folder}: holds files that no sweep wrote; choose another --out")
+    todo = []
+    for cell in sweep.cells:
+        folder = out / cell.dir
         folder.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(spec, json.dumps(mine, indent=1) + "\n")
+        atomic_write_text(folder / "cell.json", json.dumps(cell.to_json(), indent=1) + "\n")
         if not finished(folder, cell.episodes):
             todo.append(cell)
     atomic_write_text(out / "sweep.json", json.dumps(sweep.to_json(), indent=1) + "\n")
@@ -133,6 +134,11 @@ def run(sweep: Sweep, out, jobs: int = 1, ray_address: Optional[str] = None, use
     ``report`` gets one line per event (a cell started, finished, failed; progress now and then)."""
     out = Path(out)
     say = report or (lambda line: None)
+    if use_ray:
+        try:
+            import ray  # noqa: F401
+        except ImportError:
+            raise HilpError(f"--ray: {RAY_HINT}") from None
     out.mkdir(parents=True, exist_ok=True)
     with _Lock(out / ".sweep.lock"):
         todo = prepare(sweep, out)
@@ -209,10 +215,8 @@ def _run_local(todo: list, out: Path, jobs: int, say, total: int, skipped: int) 
 
 
 def _run_ray(todo: list, out: Path, address: Optional[str], say, total: int, skipped: int) -> dict:
-    try:
-        import ray
-    except ImportError:
-        raise HilpError(f"--ray: {RAY_HINT}") from None
+    import ray
+
     started_here = not ray.is_initialized()
     if started_here:
         ray.init(address=address, include_dashboard=False, log_to_driver=False)

@@ -157,8 +157,8 @@ def load(path, out: Optional[str] = None, overrides: Optional[dict] = None, stri
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         m = re.search(r"\(at line (\d+), column (\d+)\)", str(err))
-        where = Where(str(path), int(m.group(1)), int(m.group(2))) if m else Where(str(path))
-        raise InputError(where, f"not a TOML file: {str(err).split(' (at line')[0]}") from None
+        where = Where(str(path), int(m.group(1)), int(m.group(2))) if m else Where(str(path), max(1, len(text.splitlines())))
+        raise InputError(where, f"not a TOML file: {re.split(r' [(]at (line|end)', str(err))[0]}") from None
     return _resolve(data, text, path, out, overrides or {}, strict)
 
 
