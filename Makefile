@@ -12,7 +12,7 @@ $(BIN)/python:
 	$(PIP) install --quiet --upgrade pip
 
 $(STAMP): $(BIN)/python pyproject.toml constraints.txt
-	$(PIP) install --quiet -c constraints.txt -e ".[test,minigrid]"
+	$(PIP) install --quiet -c constraints.txt -e ".[test,minigrid,ray,tensorboard]"
 	touch $(STAMP)
 
 install: $(STAMP)

@@ -255,7 +255,10 @@ def plot(rows: list, c: Criterion, metric: str, stem: Path) -> list:
         ax.set_title(world, fontsize=10)
         ax.set_xlabel("environment steps")
         ax.set_ylim(-0.02, 1.02)
-        ax.legend(fontsize=7, loc="lower right")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7, loc="lower right")
+        else:
+            ax.text(0.5, 0.5, f"no run has {c.window} real episodes yet", transform=ax.transAxes, ha="center", fontsize=8, color="grey")
     axes[0][0].set_ylabel(f"success, last {c.window} real episodes" if metric == "success" else "subtask success rate")
     fig.tight_layout()
     written = []

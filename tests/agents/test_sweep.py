@@ -42,6 +42,7 @@ seed = [3]
 """
 
 SKIP = {"train.log", ".lock", "curve.png"}  # the log's timings, the lock, the plot's pixels
+CLOCK = {"seconds", "time/seconds", "charts/SPS"}  # wall-clock columns
 
 
 def write_config(folder: Path, text: str = TINY) -> Path:
@@ -61,9 +62,9 @@ def cell_files(out: Path) -> dict:
             if f.name in SKIP:
                 continue
             key = f"{cell['dir']}/{f.name}"
-            if f.name == "metrics.csv":
+            if f.suffix == ".csv":
                 with f.open(newline="") as h:
-                    files[key] = [{k: v for k, v in r.items() if k != "seconds"} for r in csv.DictReader(h)]
+                    files[key] = [{k: v for k, v in r.items() if k not in CLOCK} for r in csv.DictReader(h)]
             elif f.name == "checkpoint.json":
                 files[key] = {k: v for k, v in json.loads(f.read_text()).items() if k != "seconds"}
             elif f.suffix == ".pt":
@@ -122,8 +123,12 @@ def test_two_jobs_write_the_same_files_as_one_and_a_rerun_runs_nothing(reference
 
 def test_sigkill_of_the_sweep_then_restart_gives_the_same_files(reference, tmp_path):
     config, files, _ = reference
+    # two of the three cells (the same folders and settings: the same world file), to keep it short
+    two = config.with_name("two.toml")
+    two.write_text(TINY.replace('agent = ["ilp", "hdqn", "sdrl"]', 'agent = ["ilp", "hdqn"]'))
+    files = {k: v for k, v in files.items() if "/sdrl/" not in k}
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "hilp", "sweep", str(config), "--out", str(out), "--jobs", "1"]
+    cmd = [sys.executable, "-m", "hilp", "sweep", str(two), "--out", str(out), "--jobs", "1"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     first = out / "room-open" / "ilp" / "seed-3"
     deadline = time.time() + 120
