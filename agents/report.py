@@ -88,7 +88,7 @@ class RunResult:
 
 def load_runs(dirs: list) -> tuple:
     """(runs, missing): every cell of the sweeps in ``dirs`` that has logged a real episode, and the
-    cell folders that have not."""
+    cell folders that have not — the cells of ``sweep.json`` and of every ``cell.json`` below DIR."""
     from .train import read_metrics
 
     runs, missing = [], []
@@ -97,10 +97,16 @@ def load_runs(dirs: list) -> tuple:
         if not index.is_file():
             raise InputError(str(d), "not a sweep folder (no sweep.json): hilp report reads what hilp sweep wrote")
         try:
-            cells = json.loads(index.read_text(encoding="utf-8"))["cells"]
+            cells = {c["dir"]: c for c in json.loads(index.read_text(encoding="utf-8"))["cells"]}
         except (ValueError, KeyError, TypeError):
             raise InputError(str(index), "not a sweep index (invalid JSON or no 'cells')") from None
-        for cell in cells:
+        for spec in sorted(Path(d).rglob("cell.json")):  # cells an earlier configuration ran here too
+            try:
+                cell = json.loads(spec.read_text(encoding="utf-8"))
+            except (OSError, ValueError):
+                raise InputError(str(spec), "not a sweep cell file (invalid JSON)") from None
+            cells.setdefault(cell.get("dir", ""), cell)
+        for cell in cells.values():
             folder = Path(d) / cell["dir"]
             metrics = folder / "metrics.csv"
             rows = []
