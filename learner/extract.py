@@ -3,9 +3,11 @@
 - Candidates that derive exactly the same examples are one column for the weights; the column is
   shown as its simplest clause (:func:`simplicity`): the shortest body, then the fewest variables
   that occur in one literal only, then the fewest comparisons and variables, then the text.
-- Each slot contributes its argmax clause unless that is ⊥ (the clause that derives nothing).
-- Clauses that change no prediction on the data are dropped, smallest first: those that fire on
-  nothing, duplicates, clauses subsumed by another, and any whose examples the others cover.
+- The program is what the trained weights say: each slot's argmax clause unless that is ⊥ (the
+  clause that derives nothing), :func:`hilp.learner.model.program`.
+- Clauses whose removal adds no crisp error are dropped, smallest first (those that fire on
+  nothing, duplicates, clauses subsumed by another, any whose examples the others cover), and
+  counted. Nothing is added or swapped here.
 - Each clause is commented with its weight and its coverage (positives covered / negatives
   wrongly covered, counted in transitions).
 """
@@ -49,43 +51,37 @@ def distinct_columns(matrix: np.ndarray, clauses: list[Clause]) -> list[int]:
 @dataclass
 class Chosen:
     clause: Clause
-    weight: float
+    weight: float  # the trained model's weight of the clause: its largest slot weight
     positives: float  # weighted positives it derives
     negatives: float  # weighted negatives it derives
     column: int
 
 
-def crisp_errors(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, columns: list[int]) -> float:
-    fired = matrix[:, columns].any(axis=1) if columns else np.zeros(len(labels), dtype=bool)
-    return float(weights[fired != (labels == 1)].sum())
-
-
-def extract(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, clauses: list[Clause], slot_weights: np.ndarray, miss_cost: float = 1.0) -> list[Chosen]:
-    """The crisp program: argmax per slot, then clauses that change nothing on the data dropped.
+def extract(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, clauses: list[Clause], columns: list[int], slot_weights: np.ndarray | None = None, miss_cost: float = 1.0) -> tuple[list[Chosen], int]:
+    """The crisp program ``columns`` (read from the weights), less every clause whose removal adds
+    no crisp error; and how many were dropped so.
 
     Crisp errors count a missed positive ``miss_cost`` times a wrongly derived negative.
     """
-    n_cand = len(clauses)
-    picks: dict[int, float] = {}
-    for row in slot_weights:
-        j = int(np.argmax(row))
-        if j < n_cand and matrix[:, j].any():
-            picks[j] = max(picks.get(j, 0.0), float(row[j]))
-    columns = sorted(picks)
     pos, neg = labels == 1, labels == 0
 
     def size(j: int) -> tuple:
         return (float(weights[matrix[:, j]].sum()), simplicity(clauses[j]))
 
     cost = weights * np.where(labels == 1, miss_cost, 1.0)
-    columns = prune(matrix, labels, cost, columns, size)
-    columns = polish(matrix, labels, cost, clauses, columns, size)
+    kept = prune(matrix, labels, cost, [j for j in columns if matrix[:, j].any()], size)
     out = []
-    for j in columns:
+    for j in kept:
         fired = matrix[:, j]
-        out.append(Chosen(clauses[j], picks.get(j, 0.0), float(weights[fired & pos].sum()), float(weights[fired & neg].sum()), j))
+        w = float(slot_weights[:, j].max()) if slot_weights is not None else 0.0
+        out.append(Chosen(clauses[j], w, float(weights[fired & pos].sum()), float(weights[fired & neg].sum()), j))
     out.sort(key=lambda ch: (-ch.positives, simplicity(ch.clause)))
-    return out
+    return out, len(columns) - len(kept)
+
+
+def crisp_errors(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, columns: list[int]) -> float:
+    fired = matrix[:, columns].any(axis=1) if columns else np.zeros(len(labels), dtype=bool)
+    return float(weights[fired != (labels == 1)].sum())
 
 
 def prune(matrix, labels, weights, columns: list[int], size) -> list[int]:
@@ -98,47 +94,11 @@ def prune(matrix, labels, weights, columns: list[int], size) -> list[int]:
     return columns
 
 
-def polish(matrix, labels, weights, clauses: list[Clause], columns: list[int], size, rounds: int = 20) -> list[int]:
-    """Local search on the crisp program while its cost (errors, clauses, simplicity) falls.
-
-    Weights that fit the data equally well may spread a rule over two specific clauses where one
-    general clause says the same, settle on one general clause where several specific ones are
-    right, or leave a slot on a clause that covers little. Moves: add a clause; swap one for
-    another; drop one and greedily add more specific clauses that repair what it covered.
-    """
-    def cost(cols: list[int]) -> tuple:
-        return (round(crisp_errors(matrix, labels, weights, cols), 9), len(cols), tuple(sorted(simplicity(clauses[j]) for j in cols)))
-
-    order = sorted(range(len(clauses)), key=lambda k: simplicity(clauses[k]))
-    best = cost(columns)
-
-    def moves():
-        for k in order:
-            if k not in columns:
-                yield sorted(columns + [k])
-        for j in columns:
-            rest = [x for x in columns if x != j]
-            inside = ~(matrix & ~matrix[:, [j]]).any(axis=0)  # clauses more specific than j on the data
-            inside[j] = False
-            yield greedy(matrix, labels, weights, rest, order, allowed=inside)
-            for k in order:
-                if k not in columns:
-                    yield sorted(rest + [k])
-
-    for _ in range(rounds):
-        for trial in moves():
-            trial = prune(matrix, labels, weights, trial, size)
-            c = cost(trial)
-            if c < best:
-                columns, best = trial, c
-                break
-        else:
-            break
-    return columns
-
-
 def greedy(matrix, labels, weights, columns: list[int], order: list[int], allowed=None) -> list[int]:
-    """Add, one at a time, the (allowed) clause that removes the most crisp error, while one does."""
+    """Add, one at a time, the (allowed) clause that removes the most crisp error, while one does.
+
+    Not part of the learner's choice: the "greedy cover alone" ablation (``Settings.choose``).
+    """
     columns = list(columns)
     fired = matrix[:, columns].any(axis=1) if columns else np.zeros(len(labels), dtype=bool)
     signed = np.where(labels == 1, -1.0, 1.0) * weights  # change in error when a row starts firing
@@ -157,8 +117,13 @@ def greedy(matrix, labels, weights, columns: list[int], order: list[int], allowe
 
 
 def commented(ch: Chosen, total_positives: float) -> Clause:
-    text = f"weight {ch.weight:.2f}; covers {_n(ch.positives)}/{_n(total_positives)} positives, {_n(ch.negatives)} negatives"
+    text = f"weight {_w(ch.weight)}; covers {_n(ch.positives)}/{_n(total_positives)} positives, {_n(ch.negatives)} negatives"
     return Clause(ch.clause.head, ch.clause.body, text)
+
+
+def _w(x: float) -> str:
+    """Two decimals; a small positive weight is never printed as 0.00."""
+    return f"{x:.2f}" if x >= 0.005 or x <= 0 else f"{x:.1g}"
 
 
 def _n(x: float) -> str:

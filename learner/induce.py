@@ -1,8 +1,10 @@
 """The whole learner: transitions → tasks → candidates → weights → program → check → rule file.
 
-Per target (:func:`learn_task`): candidates by data-driven refinement on a sample of the worlds,
+Per target (:class:`TaskLearner`): candidates by data-driven refinement on a sample of the worlds,
 coverage of every candidate on all worlds (one clingo grounding per chunk), slot weights by torch,
-the crisp program extracted; then, for a bounded number of rounds, the examples the program gets
+the crisp program read from them (each slot's argmax; of the restarts, the program with the fewest
+held-out errors), then only pruned (clauses whose removal costs no error) and reduced (body items
+that change nothing), each change counted; then, for a bounded number of rounds, the examples the program gets
 wrong send the search back — from the most general clause for positives it misses, from the
 program's own clauses for negatives it derives — and the weights are trained again on the grown
 candidate set. Rounds end when the program stops changing, nothing new is found, or the bound is
@@ -32,8 +34,8 @@ from hilp.logic.transitions import Transition
 from .candidates import SearchSettings, search
 from .coverage import Examples, cover
 from .examples import Task, build_tasks
-from .extract import Chosen, commented, distinct_columns, extract, simplicity
-from .model import TrainSettings, compress, fit
+from .extract import Chosen, commented, crisp_errors, distinct_columns, extract, greedy, simplicity
+from .model import TrainSettings, compress, fit, program
 
 log = logging.getLogger(__name__)
 
@@ -43,13 +45,21 @@ class Settings:
     seed: int = 0
     rounds: int = 3  # refine-and-retrain rounds after the first fit
     sample: int = 250  # worlds per task that the search grounds candidates on
-    max_slots: int = 12
+    max_slots: int = 12  # clause slots per target to start with (doubled, up to 4×, while all are used)
     # A missed positive costs this many wrongly derived negatives, in training and in the crisp
     # program: the noise hilp expects (`hilp record --noise`) turns successes into failures, never
     # the reverse, so a logged success is certain and a logged failure may be noise.
     miss_cost: float = 3.0
+    # Share of the log kept out of training (by episode when there are five or more), seeded; the
+    # programs read from the weights are chosen by their errors on it. `hilp induce` uses 0.2.
+    holdout: float = 0.0
     search: SearchSettings = SearchSettings()
     train: TrainSettings = TrainSettings()
+    # What reads the final crisp program from the final candidates: "trained" (the slot weights
+    # after training: the learner); the ablations "bottom" (every slot on ⊥), "random" (seeded
+    # random slot weights) and "greedy" (a greedy weighted cover, no weights). The search and its
+    # rounds are the trained learner's in every case (benchmarks/induce_ablation.py).
+    choose: str = "trained"
 
 
 @dataclass
@@ -64,15 +74,20 @@ class TaskResult:
     clauses: list = field(default_factory=list)  # of Chosen
     positives: float = 0.0
     note: str = ""
+    pruned: int = 0  # clauses of the trained program dropped because their removal costs no error
+    reduced: int = 0  # body items dropped because they change nothing the clause derives
 
 
 @dataclass
 class Result:
     rules: RuleFile
     tasks: list
-    check: Report  # the learned rules scored on the log (hilp.logic.check)
+    check: Report  # the learned rules scored on the training part of the log (hilp.logic.check)
     transitions: int
     seconds: float
+    held_out: Optional[Report] = None  # ... and on the held-out part, when one was kept
+    held_transitions: int = 0
+    variants: dict = field(default_factory=dict)  # ablation name -> Result (Settings.choose)
 
     @property
     def candidates(self) -> int:
@@ -90,10 +105,14 @@ class Result:
 class TaskLearner:
     """The learner of one target, holding its candidates and their coverage between calls."""
 
-    def __init__(self, task: Task, signature: Signature, settings: Settings):
+    def __init__(self, task: Task, signature: Signature, settings: Settings, held: Optional[Task] = None):
         self.task = task
         self.settings = settings
         self.examples = Examples(task)
+        self.held = Examples(held) if held is not None and len(held) else None  # held-out worlds
+        self._held_cover: dict[str, np.ndarray] = {}
+        self.pruned = self.reduced = 0
+        self.tried: list[tuple] = []  # (choice key, program) of every program read so far
         self.refiner = Refiner(signature, task.target.part)
         self.roots = self.refiner.roots_for(task.target.pred, task.target.delete)
         self.pool: dict[str, Clause] = {}
@@ -162,7 +181,14 @@ class TaskLearner:
             m[self.coverage[str(c)], j] = True
         return m, clauses
 
-    def fit(self) -> list[Chosen]:
+    def fit(self, choose: str = "trained") -> list[Chosen]:
+        """Train the slot weights on every candidate and read the program from them.
+
+        Each restart of the training says one crisp program (:func:`hilp.learner.model.program`);
+        after clauses whose removal costs no error are pruned, the one with the fewest errors on
+        the held-out worlds (then on the training worlds, then the fewest clauses) is the program,
+        its clauses reduced (:meth:`reduce`).
+        """
         self.update_coverage()
         full, clauses = self.matrix()
         labels, weights = self.examples.labels(), self.examples.weights()
@@ -173,13 +199,63 @@ class TaskLearner:
             return self.program
         rows, y, w = compress(m, labels, weights)
         cost = w * np.where(y == 1, self.settings.miss_cost, 1.0)
-        slots = min(self.settings.max_slots, cover_estimate(rows, y, cost) + 2)
-        result = fit(rows.astype(np.float32), y, cost, slots, self.settings.seed, self.settings.train)
-        self.epochs += result.epochs
-        self.program = [self.reduce(ch) for ch in extract(rows, y, w, clauses, result.weights, self.settings.miss_cost)]
+        options = []
+        for columns, slot_weights in self.read(rows, y, cost, clauses, choose):
+            chosen, pruned = extract(rows, y, w, clauses, columns, slot_weights, self.settings.miss_cost)
+            key = self.choice_key(chosen, crisp_errors(rows, y, cost, [ch.column for ch in chosen]))
+            options.append((key, chosen, pruned))
+        key, chosen, pruned = min(options, key=lambda o: o[0])
+        reduced = [self.reduce(ch) for ch in chosen]
+        self.program = [r for r, _ in reduced]
+        self.pruned, self.reduced = pruned, sum(n for _, n in reduced)
+        self.tried.append((key, list(self.program), self.pruned, self.reduced))
         return self.program
 
-    def reduce(self, ch: Chosen) -> Chosen:
+    def read(self, rows: np.ndarray, y: np.ndarray, cost: np.ndarray, clauses: list[Clause], choose: str) -> list[tuple]:
+        """(columns, slot weights or None) of each program to consider, by ``choose``."""
+        n = len(clauses)
+        slots = min(self.settings.max_slots, n)
+        if choose == "trained":
+            matrix = rows.astype(np.float32)
+            while True:
+                fits = fit(matrix, y, cost, slots, self.settings.seed, self.settings.train)
+                self.epochs += fits[0].epochs  # the restarts train side by side
+                if len(program(fits[0].weights)) < slots or slots >= min(n, 4 * self.settings.max_slots):
+                    return [(program(f.weights), f.weights) for f in fits]
+                slots = min(2 * slots, n, 4 * self.settings.max_slots)  # every slot holds a clause: room for more
+        if choose == "bottom":
+            weights = np.zeros((slots, n + 1))
+            weights[:, -1] = 1.0
+            return [(program(weights), weights)]
+        if choose == "random":
+            logits = self.rng.normal(size=(slots, n + 1))
+            weights = np.exp(logits) / np.exp(logits).sum(axis=1, keepdims=True)
+            return [(program(weights), weights)]
+        if choose == "greedy":
+            order = sorted(range(n), key=lambda k: simplicity(clauses[k]))
+            return [(greedy(rows, y, cost, [], order), None)]
+        raise ValueError(f"Settings.choose must be trained, bottom, random or greedy, got {choose!r}")
+
+    def choice_key(self, chosen: list[Chosen], train_cost: float) -> tuple:
+        """Order of preference between programs: held-out errors, training errors, clauses."""
+        held = self.held_cost([ch.clause for ch in chosen]) if self.held is not None else 0.0
+        return (round(held, 9), round(train_cost, 9), len(chosen), sorted(simplicity(ch.clause) for ch in chosen))
+
+    def held_cost(self, clauses: Sequence[Clause]) -> float:
+        """Weighted errors of ``clauses`` on the held-out worlds (a miss costs ``miss_cost``)."""
+        held = self.held
+        assert held is not None
+        fresh = [c for c in clauses if str(c) not in self._held_cover]
+        for c, ids in zip(fresh, cover(held, fresh, range(len(held.task)))):
+            self._held_cover[str(c)] = ids
+        labels, weights = held.labels(), held.weights()
+        fired = np.zeros(len(labels), dtype=bool)
+        for c in clauses:
+            fired[self._held_cover[str(c)]] = True
+        missed = float(weights[(labels == 1) & ~fired].sum())
+        return self.settings.miss_cost * missed + float(weights[(labels == 0) & fired].sum())
+
+    def reduce(self, ch: Chosen) -> tuple[Chosen, int]:
         """The clause with every body item dropped that changes nothing it derives on the data.
 
         Search may reach a right clause only through a longer one (``p(X,Y,C), p(Y,X,C)``
@@ -187,18 +263,25 @@ class TaskLearner:
         would write. The root literals (``cur_act``, the subgoal, the deleted atom) stay.
         """
         clause, ids = ch.clause, self.coverage[str(ch.clause)]
-        changed = True
+        changed, dropped = True, 0
         while changed:
             changed = False
             shorter = [self.refiner.canonical(Clause(clause.head, clause.body[:i] + clause.body[i + 1 :])) for i in range(len(clause.body))]
             shorter = [c for c in shorter if c.is_safe() and self._keeps_root(c)]
-            same = [(c, got) for c, got in zip(shorter, cover(self.examples, shorter, range(len(self.task)))) if np.array_equal(got, ids)]
+            same = [(c, got) for c, got in zip(shorter, self.coverage_of(shorter)) if np.array_equal(got, ids)]
             if same:
                 clause, got = min(same, key=lambda e: simplicity(e[0]))
                 self.pool.setdefault(str(clause), clause)
                 self.coverage[str(clause)] = got
                 changed = True
-        return replace(ch, clause=clause)
+                dropped += 1
+        return replace(ch, clause=clause), dropped
+
+    def coverage_of(self, clauses: Sequence[Clause]) -> list[np.ndarray]:
+        """Coverage on every world: known for candidates, grounded (one call) for the others."""
+        fresh = [c for c in clauses if str(c) not in self.coverage]
+        got = dict(zip(map(str, fresh), cover(self.examples, fresh, range(len(self.task))))) if fresh else {}
+        return [self.coverage[str(c)] if str(c) in self.coverage else got[str(c)] for c in clauses]
 
     def _keeps_root(self, c: Clause) -> bool:
         preds = {a.pred for a in c.body_atoms()}
@@ -220,7 +303,12 @@ class TaskLearner:
         return np.flatnonzero((labels == 1) & ~fired), wrong
 
     def learn(self, progress: Optional[Callable[[str], None]] = None) -> list[Chosen]:
-        """First search and fit, then bounded rounds of refinement on what stays unexplained."""
+        """First search and fit, then bounded rounds of refinement on what stays unexplained.
+
+        Of the programs the rounds read, the one with the fewest held-out errors is kept (the
+        latest among equals: it was trained on the most candidates).
+        """
+        first = len(self.tried)
         if len(self.task) > self.searched:  # new worlds since the last search from the roots
             self.grow(self.roots)
             self.searched = len(self.task)
@@ -241,42 +329,71 @@ class TaskLearner:
             program = self.fit()
             if [str(ch.clause) for ch in program] == before and not len(missed):
                 break
-        return program
+        if self.settings.choose != "trained":  # an ablation reads the final candidates its own way
+            return self.fit(self.settings.choose)
+        tried = self.tried[first:]
+        best = min(range(len(tried)), key=lambda i: (tried[i][0][0], -i))
+        _, program, self.pruned, self.reduced = tried[best]
+        self.program = list(program)
+        return self.program
 
     def result(self) -> TaskResult:
         return TaskResult(
             str(self.task.target), self.task.target.part, len(self.task), len(self.examples), len(self.pool), self.epochs, self.rounds,
-            list(self.program), self.task.positive_weight(),
+            list(self.program), self.task.positive_weight(), pruned=self.pruned, reduced=self.reduced,
         )
 
 
-def cover_estimate(rows: np.ndarray, labels: np.ndarray, weights: np.ndarray) -> int:
-    """Clauses a greedy cover needs: pick the column with the best positives − negatives gain."""
-    uncovered = labels == 1
-    neg = (labels == 0).astype(np.float64) * weights
-    count = 0
-    while uncovered.any():
-        gain = (rows & uncovered[:, None]).T.astype(np.float64) @ weights - rows.T.astype(np.float64) @ neg
-        j = int(np.argmax(gain))
-        if gain[j] <= 0:
-            break
-        uncovered &= ~rows[:, j]
-        count += 1
-    return max(count, 1)
+def learn_tasks(tasks: Sequence[Task], signature: Signature, settings: Settings = Settings(), progress=None, held: Sequence[Task] = (), variants: Sequence[str] = ()) -> list[TaskResult]:
+    """Learn every task (with its held-out task, when given: same targets, same order).
 
-
-def learn_tasks(tasks: Sequence[Task], signature: Signature, settings: Settings = Settings(), progress=None) -> list[TaskResult]:
-    out = []
-    for task in tasks:
+    ``variants``: ablations to read from each target's final candidates besides the trained
+    program (:attr:`Settings.choose`); their results are in the returned list's ``variants``.
+    """
+    out = _Results()
+    out.variants = {v: [] for v in variants}
+    held = list(held) or [None] * len(tasks)
+    for task, held_task in zip(tasks, held):
         if task.positive_weight() == 0:
-            out.append(TaskResult(str(task.target), task.target.part, len(task), 0, 0, 0, 0, [], 0.0, "no positive example: no rule"))
+            none = TaskResult(str(task.target), task.target.part, len(task), 0, 0, 0, 0, [], 0.0, "no positive example: no rule")
+            out.append(none)
+            for v in variants:
+                out.variants[v].append(none)
             continue
-        learner = TaskLearner(task, signature, settings)
+        learner = TaskLearner(task, signature, settings, held=held_task)
         learner.learn(progress)
         out.append(learner.result())
         if progress:
             progress(f"{task.target}: {len(learner.program)} clauses from {len(learner.pool)} candidates")
+        for v in variants:
+            learner.fit(v)
+            out.variants[v].append(learner.result())
     return out
+
+
+class _Results(list):
+    variants: dict
+
+
+def split(transitions: Sequence[Transition], share: float, seed: int) -> tuple[list[Transition], list[Transition]]:
+    """(training, held out): a seeded ``share`` of the episodes held out when the log has at least
+    five, else of the transitions; nothing held out when ``share`` is 0 or too little would stay."""
+    if share <= 0 or len(transitions) < 10:
+        return list(transitions), []
+    rng = np.random.default_rng(seed)
+    episodes = sorted({t.episode for t in transitions if t.episode is not None})
+    if len(episodes) >= 5 and all(t.episode is not None for t in transitions):
+        k = max(1, int(round(share * len(episodes))))
+        out = set(rng.choice(len(episodes), size=k, replace=False).tolist())
+        held_eps = {episodes[i] for i in out}
+        is_held = [t.episode in held_eps for t in transitions]
+    else:
+        k = max(1, int(round(share * len(transitions))))
+        chosen = set(rng.choice(len(transitions), size=k, replace=False).tolist())
+        is_held = [i in chosen for i in range(len(transitions))]
+    train = [t for t, h in zip(transitions, is_held) if not h]
+    held = [t for t, h in zip(transitions, is_held) if h]
+    return train, held
 
 
 def rule_file(results: Sequence[TaskResult]) -> RuleFile:
@@ -287,11 +404,23 @@ def rule_file(results: Sequence[TaskResult]) -> RuleFile:
     return RuleFile(tuple(pre), tuple(eff))
 
 
-def induce(transitions: Sequence[Transition], signature: Signature, settings: Settings = Settings(), progress=None) -> Result:
-    """Learn a rule file from ``transitions``; the same input and settings give the same result."""
+def induce(transitions: Sequence[Transition], signature: Signature, settings: Settings = Settings(), progress=None, variants: Sequence[str] = ()) -> Result:
+    """Learn a rule file from ``transitions``; the same input and settings give the same result.
+
+    A seeded ``settings.holdout`` share of the log is kept out of training (:func:`split`); the
+    programs the learner reads are chosen by their errors on it, and the rules are scored on both
+    parts. ``variants``: ablations read from the same final candidates (``Result.variants``).
+    """
     start = time.perf_counter()
-    tasks = build_tasks(transitions, signature)
-    results = learn_tasks(tasks, signature, settings, progress)
+    train, held = split(transitions, settings.holdout, settings.seed)
+    tasks = build_tasks(train, signature)
+    held_tasks = build_tasks(held, signature) if held else []
+    results = learn_tasks(tasks, signature, settings, progress, held_tasks, variants)
     rules = rule_file(results)
-    report = score(Simulator(rules, signature), transitions)
-    return Result(rules, results, report, len(transitions), time.perf_counter() - start)
+    report = score(Simulator(rules, signature), train)
+    held_report = score(Simulator(rules, signature), held) if held else None
+    result = Result(rules, results, report, len(transitions), time.perf_counter() - start, held_report, len(held))
+    for v, rs in results.variants.items():
+        r = rule_file(rs)
+        result.variants[v] = Result(r, rs, score(Simulator(r, signature), train), len(transitions), 0.0, score(Simulator(r, signature), held) if held else None, len(held))
+    return result

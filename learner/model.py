@@ -13,8 +13,11 @@ grounded an instance of ``c`` with that head (:mod:`hilp.learner.coverage`): a 0
 examples × candidates, computed once. Examples with equal rows and labels are merged (weights
 added), which makes training cost depend on how varied the data is, not on how long the log is.
 
-:func:`fit` is a pure function from that matrix, labels and weights to slot weights: a few restarts
-from seeded initialisations, Adam, early stop; the restart with the lowest loss wins.
+:func:`fit` is a pure function from that matrix, labels and costs to slot weights. The trained
+weights choose the program (:func:`program`: each slot's argmax, ⊥ meaning no clause), so training is
+made to end crisp: the softmax temperature is annealed (1 → 0.05), an entropy term ramped in pushes
+each slot to one-hot, a small sparsity term prices each slot that holds a clause, and several seeded
+restarts train side by side; they are ranked by the weighted errors of the programs they say.
 """
 
 from __future__ import annotations
@@ -24,26 +27,45 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from .extract import crisp_errors
+
 torch.set_num_threads(1)  # hundreds of tiny ops per step: threads cost more than they give
 
 
 @dataclass(frozen=True)
 class TrainSettings:
-    restarts: int = 3
-    steps: int = 400
+    restarts: int = 4
+    steps: int = 300
     lr: float = 0.3
     init_scale: float = 1.0
-    tolerance: float = 1e-5  # early stop when the loss improves less than this over `patience` steps
-    patience: int = 40
-    target_loss: float = 1e-3  # or when it is this low
+    # The slot softmax is taken at a temperature annealed geometrically from `temperature` to
+    # `final_temperature` over `steps`, so that each slot ends near one-hot (a crisp choice).
+    temperature: float = 1.0
+    final_temperature: float = 0.05
+    # Entropy of each slot's softmax (normalised to [0, 1]) added to the loss with this weight,
+    # ramped in linearly over the steps: early on slots explore, at the end they commit.
+    entropy: float = 0.05
+    # Cost of a slot that holds a clause (1 − its ⊥ weight), per slot, relative to the loss: empty
+    # slots are preferred where a clause adds nothing.
+    sparsity: float = 0.002
+    patience: int = 30  # early stop when the programs the weights say stay the same this many steps
+    settled: float = 0.98  # ... and every slot's largest weight is at least this
     batch: int = 65536  # distinct rows per minibatch (whole batch below this)
 
 
 @dataclass
 class Fit:
-    weights: np.ndarray  # (slots, candidates + 1): softmax per slot; the last column is ⊥
-    loss: float
+    weights: np.ndarray  # (slots, candidates + 1): softmax per slot at the final temperature; last column ⊥
+    loss: float  # the soft loss at the end
     epochs: int
+    errors: float = 0.0  # weighted crisp errors of the program read from the weights (see `program`)
+    restart: int = 0
+
+
+def program(weights: np.ndarray) -> list[int]:
+    """The crisp program the weights say: each slot's argmax candidate, unless it is ⊥."""
+    n_cand = weights.shape[1] - 1
+    return sorted({int(j) for j in np.argmax(weights, axis=1).tolist() if j < n_cand})
 
 
 def compress(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -57,16 +79,27 @@ def compress(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray) -> tup
     return matrix[first], labels[first], merged
 
 
-def valuation(matrix: torch.Tensor, logits: torch.Tensor) -> torch.Tensor:
-    """p per example: probabilistic sum over slots of the slot's softmax-weighted clause valuations."""
-    omega = torch.softmax(logits, dim=1)[:, :-1]  # drop ⊥: it derives nothing
-    q = matrix @ omega.T  # (examples, slots)
-    return 1.0 - torch.prod(1.0 - q, dim=1)
+def valuation(matrix: torch.Tensor, omega: torch.Tensor) -> torch.Tensor:
+    """p per example: probabilistic sum over slots of the slot's softmax-weighted clause valuations.
+
+    ``omega``: (..., slots, candidates + 1) — leading dimensions (restarts) give leading
+    dimensions of the result, (..., examples).
+    """
+    q = matrix @ omega[..., :-1].transpose(-1, -2)  # (..., examples, slots); ⊥ (last) derives nothing
+    return 1.0 - torch.prod(1.0 - q, dim=-1)
 
 
 def bce(p: torch.Tensor, y: torch.Tensor, w: torch.Tensor) -> torch.Tensor:
+    """Weighted binary cross-entropy over the last dimension (one value per leading index)."""
     p = p.clamp(1e-6, 1 - 1e-6)
-    return -(w * (y * torch.log(p) + (1 - y) * torch.log(1 - p))).sum() / w.sum()
+    return -(w * (y * torch.log(p) + (1 - y) * torch.log(1 - p))).sum(dim=-1) / w.sum()
+
+
+def entropy(omega: torch.Tensor) -> torch.Tensor:
+    """Mean entropy of the slots' softmaxes (last dimension), divided by its largest value
+    (uniform = 1); one value per leading index."""
+    h = -(omega * torch.log(omega.clamp_min(1e-12))).sum(dim=-1)
+    return h.mean(dim=-1) / max(float(np.log(omega.shape[-1])), 1e-9)
 
 
 class Adam:
@@ -90,35 +123,53 @@ class Adam:
         self.param.sub_(self.lr * m_hat / (v_hat.sqrt() + self.eps))
 
 
-def fit(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, slots: int, seed: int, settings: TrainSettings = TrainSettings()) -> Fit:
-    """Slot weights for a 0/1 example × candidate ``matrix`` (rows already compressed)."""
+def fit(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, slots: int, seed: int, settings: TrainSettings = TrainSettings()) -> list[Fit]:
+    """Slot weights for a 0/1 example × candidate ``matrix`` (rows already compressed), one
+    :class:`Fit` per restart, best first: fewest weighted crisp errors of the program the weights
+    say (:func:`program`), then fewest clauses, then the lowest soft loss.
+
+    ``weights`` are the examples' costs (a missed positive may cost more than a wrong negative).
+    The restarts are trained side by side, as one batch of independent slot sets. Training stops
+    when every restart's slots are settled (each slot's largest weight at least ``settled``) and
+    the programs they say have not changed for ``patience`` steps, or after ``steps``.
+    """
     n, c = matrix.shape
     m = torch.as_tensor(matrix, dtype=torch.float32)
     y = torch.as_tensor(labels, dtype=torch.float32)
     w = torch.as_tensor(weights, dtype=torch.float32)
-    best: Fit | None = None
-    for restart in range(settings.restarts):
-        gen = torch.Generator().manual_seed(seed * 1000 + restart)
-        logits = (torch.randn(slots, c + 1, generator=gen) * settings.init_scale).requires_grad_()
-        opt = Adam(logits, settings.lr)
-        history: list[float] = []
-        epoch = 0
-        for epoch in range(1, settings.steps + 1):
-            order = torch.randperm(n, generator=gen) if n > settings.batch else None
-            for start in range(0, n, settings.batch):
-                rows = order[start : start + settings.batch] if order is not None else slice(None)
-                loss = bce(valuation(m[rows], logits), y[rows], w[rows])
-                logits.grad = None
-                loss.backward()
-                opt.step()
-            history.append(float(loss.detach()))
-            if history[-1] < settings.target_loss:
-                break
-            if len(history) > settings.patience and history[-settings.patience - 1] - history[-1] < settings.tolerance:
-                break
+    crisp = matrix.astype(bool)
+    r = settings.restarts
+    decay = (settings.final_temperature / settings.temperature) ** (1.0 / max(settings.steps, 1))
+    gen = torch.Generator().manual_seed(seed)
+    init = [torch.randn(slots, c + 1, generator=torch.Generator().manual_seed(seed * 1000 + k)) for k in range(r)]
+    logits = (torch.stack(init) * settings.init_scale).requires_grad_()  # (restarts, slots, c + 1)
+    opt = Adam(logits, settings.lr)
+    tau, epoch, last, same = settings.temperature, 0, None, 0
+    for epoch in range(1, settings.steps + 1):
+        tau = settings.temperature * decay**epoch
+        ramp = epoch / settings.steps
+        order = torch.randperm(n, generator=gen) if n > settings.batch else None
+        for start in range(0, n, settings.batch):
+            rows = order[start : start + settings.batch] if order is not None else slice(None)
+            omega = torch.softmax(logits / tau, dim=-1)
+            loss = bce(valuation(m[rows], omega), y[rows], w[rows])
+            loss = loss + settings.entropy * ramp * entropy(omega) + settings.sparsity * (1 - omega[..., -1]).sum(dim=-1)
+            logits.grad = None
+            loss.sum().backward()
+            opt.step()
         with torch.no_grad():
-            final = float(bce(valuation(m, logits), y, w))
-        if best is None or final < best.loss - 1e-9:
-            best = Fit(torch.softmax(logits.detach(), dim=1).numpy(), final, epoch)
-    assert best is not None
-    return best
+            top = torch.softmax(logits / tau, dim=-1).max(dim=-1)
+        now = top.indices
+        same = same + 1 if last is not None and torch.equal(now, last) else 0
+        last = now
+        if same >= settings.patience and float(top.values.min()) >= settings.settled:
+            break
+    with torch.no_grad():
+        omega = torch.softmax(logits.detach() / tau, dim=-1)
+        final = bce(valuation(m, omega), y, w).tolist()
+    fits = []
+    for k in range(r):
+        weights_k = omega[k].numpy()
+        fits.append(Fit(weights_k, final[k], epoch, crisp_errors(crisp, labels, weights, program(weights_k)), k))
+    fits.sort(key=lambda f: (round(f.errors, 9), len(program(f.weights)), f.loss, f.restart))
+    return fits

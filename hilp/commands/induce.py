@@ -11,8 +11,10 @@ DESCRIPTION = """\
 Reads LOG (JSON Lines, docs/transition-logs.md) and learns, by refinement-based differentiable ILP
 (docs/induce.md), a rule file in the contract of docs/rule-files.md: precondition rules for the
 subgoal predicate and effect rules (adds and deletes) for each event predicate of the signature.
-Each learned clause carries a comment with its weight and coverage on the log. The rules are then
-replayed on the log (as `hilp check` does) and the accuracies printed. A target with no positive
+Each learned clause carries a comment with its trained weight and coverage on the log. A seeded share
+of the log (--holdout, by episode) is kept out of training and decides between the programs the
+trained weights say; the rules are then replayed (as `hilp check` does) on the training part and on
+the held-out part, and both accuracies printed. A target with no positive
 example is reported and gets no rule. The output is written atomically, and not at all on failure.
 The same log, signature and seed give the same file, byte for byte.
 
@@ -30,7 +32,20 @@ def add_arguments(p) -> None:
     p.add_argument("-o", "--output", metavar="RULES", required=True, help="rule file to write (.lp)")
     p.add_argument("--seed", type=seed, default=0, help="random seed of the search sample and the weights (default 0)")
     p.add_argument("--rounds", type=at_least(1), default=None, metavar="N", help="refine-and-retrain rounds per target (default 3)")
+    p.add_argument("--holdout", type=_share, default=0.2, metavar="F", help="share of the log kept out of training, by episode when it has five or more, to choose between programs and report held-out accuracy (default 0.2; 0: none)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def _share(text: str) -> float:
+    import argparse
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"a number in [0, 0.9], got {text!r}") from None
+    if not 0.0 <= value <= 0.9:
+        raise argparse.ArgumentTypeError(f"a number in [0, 0.9], got {text!r}")
+    return value
 
 
 def run(args) -> int:
@@ -50,7 +65,7 @@ def run(args) -> int:
     start = time.perf_counter()
     sig = Signature.from_file(signature)
     transitions = read_log(args.log, sig)
-    settings = Settings(seed=args.seed)
+    settings = Settings(seed=args.seed, holdout=args.holdout)
     if args.rounds is not None:
         settings = replace(settings, rounds=args.rounds)
     bar = tqdm(total=1 + 2 * len(sig.events), desc="targets", unit="target", file=sys.stderr, disable=True if args.quiet else None, leave=False)
@@ -68,7 +83,8 @@ def run(args) -> int:
         f"Transition rules learned by `hilp induce` from {args.log} ({len(transitions)} transitions),\n"
         f"seed {args.seed}. Contract: docs/rule-files.md.\n"
         f"{signature_header(str(signature.resolve()), signature)}"
-        "Each clause: its weight, and the positives it covers / the negatives it wrongly covers in the log."
+        "Each clause: its trained weight, and the positives it covers / the negatives it wrongly covers in the\n"
+        f"training part of the log{'' if result.held_out is None else f' ({result.held_transitions} transitions held out)'}."
     )
     write_rules(args.output, result.rules, header)
     c = result.check
@@ -77,9 +93,16 @@ def run(args) -> int:
         if t.note:
             print(f"  {t.target}: {t.note}")
         else:
-            print(f"  {t.target}: {len(t.clauses)} clause(s); {t.examples} examples in {t.worlds} distinct worlds, {t.candidates} candidates, {t.epochs} epochs, {t.rounds} refinement round(s)")
+            print(
+                f"  {t.target}: {len(t.clauses)} clause(s); {t.examples} examples in {t.worlds} distinct worlds, {t.candidates} candidates, "
+                f"{t.epochs} epochs, {t.rounds} refinement round(s); after training {t.pruned} clause(s) pruned, {t.reduced} body item(s) dropped"
+            )
     print(f"candidates generated: {result.candidates}; epochs: {result.epochs}")
-    print(f"precondition accuracy on the log: {c.precondition_accuracy:.4f} ({c.precondition_correct}/{c.transitions})")
-    print(f"next-state accuracy on the log:   {c.next_state_accuracy:.4f} ({c.next_state_correct}/{c.successes})")
+    h = result.held_out
+    where = f"training part ({c.transitions})" if h is not None else "the log"
+    print(f"precondition accuracy on {where}: {c.precondition_accuracy:.4f} ({c.precondition_correct}/{c.transitions})", end="")
+    print(f"; held out ({h.transitions}): {h.precondition_accuracy:.4f} ({h.precondition_correct}/{h.transitions})" if h is not None else "")
+    print(f"next-state accuracy on {where}:   {c.next_state_accuracy:.4f} ({c.next_state_correct}/{c.successes})", end="")
+    print(f"; held out: {h.next_state_accuracy:.4f} ({h.next_state_correct}/{h.successes})" if h is not None else "")
     print(f"wrote {args.output} ({len(result.rules.precondition)} precondition, {len(result.rules.effect)} effect rules) in {time.perf_counter() - start:.1f} s (learning {result.seconds:.1f} s)")
     return 0

@@ -12,7 +12,8 @@ def test_induce_writes_a_rule_file_that_check_scores_perfect_on_the_log(tmp_path
     out = tmp_path / "learned.lp"
     rc, text, _ = cli("induce", LOG, "--signature", SIG, "-o", str(out), "--quiet")
     assert rc == 0 and out.is_file()
-    assert "precondition accuracy on the log: 1.0000" in text and "del(visited/1): no positive example" in text
+    assert "precondition accuracy on training part" in text and "held out (" in text and "del(visited/1): no positive example" in text
+    assert "clause(s) pruned" in text
     body = out.read_text()
     assert body.startswith("% Transition rules learned by `hilp induce`")
     assert "reach_room(Y) :- cur_act(X,Y), connect(X,Y)." in body

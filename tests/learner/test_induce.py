@@ -3,7 +3,7 @@ the delete rule with `!=`, under noise; determinism; what a learned file looks l
 
 import pytest
 
-from hilp.learner.induce import Settings, induce
+from hilp.learner.induce import Settings, induce, split
 from hilp.logic.check import score
 from hilp.logic.refinement import EFFECT, PRECONDITION, Refiner
 from hilp.logic.rulefile import render
@@ -68,3 +68,36 @@ def test_each_clause_is_commented_with_weight_and_coverage(room):
     result = induce(room.generate(300, seed=2), room.sig)
     for c in result.rules.precondition + result.rules.effect:
         assert c.comment.startswith("weight ") and "positives" in c.comment and "negatives" in c.comment
+
+
+@pytest.mark.parametrize("name, noise, ablations", [("room", 0.2, ("bottom", "random")), ("nav", 0.0, ("greedy",))])
+def test_the_trained_weights_choose_the_program(request, name, noise, ablations):
+    # The same candidates, coverage and pruning; only what reads the final program differs. Without
+    # the trained weights the rules are not the ones that produced the log. (A greedy cover of
+    # room's candidates often is right; on robot navigation it takes the general `connect(X,Y)` first.)
+    domain = request.getfixturevalue(name)
+    log = domain.generate(500 if noise else 600, seed=4 if noise else 0, noise=noise)
+    result = induce(log, domain.sig, Settings(seed=0), variants=ablations)
+    assert canonical_set(result.rules, domain.sig) == canonical_set(domain.reference, domain.sig), render(result.rules)
+    for choose in ablations:
+        ablated = result.variants[choose].rules
+        assert canonical_set(ablated, domain.sig) != canonical_set(domain.reference, domain.sig), (choose, render(ablated))
+
+
+def test_a_chosen_clause_shows_the_trained_weight_never_zero(room):
+    result = induce(room.generate(400, seed=6, noise=0.1), room.sig, Settings(seed=1))
+    for c in result.rules.precondition + result.rules.effect:
+        weight = float(c.comment.split(";")[0].split()[1])
+        assert weight > 0.5, c.comment
+
+
+def test_a_held_out_share_is_kept_out_of_training_and_scored(room):
+    log = room.generate(400, seed=7)
+    result = induce(log, room.sig, Settings(seed=2, holdout=0.2))
+    assert result.held_out is not None and 0 < result.held_transitions < 150
+    assert result.check.transitions + result.held_out.transitions == 400
+    train, held = split(log, 0.2, 2)
+    assert {t.episode for t in train}.isdisjoint({t.episode for t in held})  # whole episodes held out
+    assert len(held) == result.held_transitions
+    again = induce(log, room.sig, Settings(seed=2, holdout=0.2))
+    assert render(again.rules) == render(result.rules) and again.held_transitions == result.held_transitions

@@ -5,7 +5,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hilp.learner.extract import distinct_columns, extract, simplicity
-from hilp.learner.model import compress, fit
+from hilp.learner.model import compress, fit, program
 from hilp.logic.parse import parse_program
 
 
@@ -32,20 +32,38 @@ def test_weights_pick_the_two_clauses_that_explain_the_data():
     m = np.array([[1, 0, 1], [1, 0, 1], [0, 1, 1], [0, 1, 1], [0, 0, 1], [0, 0, 1]], dtype=bool)
     y = np.array([1, 1, 1, 1, 0, 0], dtype=np.int8)
     w = np.ones(6)
-    result = fit(m.astype(np.float32), y, w, slots=3, seed=0)
+    best = fit(m.astype(np.float32), y, w, slots=3, seed=0)[0]
     cs = clauses("g(Y) :- cur_act(X,Y), a(Y).\ng(Y) :- cur_act(X,Y), b(Y).\ng(Y) :- cur_act(X,Y).\n")
-    program = extract(m, y, w, cs, result.weights)
-    assert sorted(str(ch.clause) for ch in program) == sorted(str(c) for c in cs[:2])
-    assert [ch.negatives for ch in program] == [0.0, 0.0]
+    assert program(best.weights) == [0, 1] and best.errors == 0.0
+    chosen, pruned = extract(m, y, w, cs, program(best.weights), best.weights)
+    assert sorted(str(ch.clause) for ch in chosen) == sorted(str(c) for c in cs[:2]) and pruned == 0
+    assert [ch.negatives for ch in chosen] == [0.0, 0.0]
+    assert all(ch.weight > 0.9 for ch in chosen)  # the trained model's weights, near one-hot
 
 
-def test_one_general_clause_replaces_two_specific_ones_that_say_the_same_on_the_data():
+def test_every_slot_settles_near_one_hot_and_restarts_come_best_first():
+    rng = np.random.default_rng(0)
+    m = rng.random((40, 8)) < 0.3
+    y = (m[:, 0] | m[:, 3]).astype(np.int8)
+    fits = fit(m.astype(np.float32), y, np.ones(40), slots=4, seed=1)
+    assert [f.errors for f in fits] == sorted(f.errors for f in fits) and fits[0].errors == 0.0
+    assert (fits[0].weights.max(axis=1) > 0.9).all()
+
+
+def test_prune_drops_only_clauses_whose_removal_costs_nothing_and_counts_them():
+    m = np.array([[1, 1, 0], [1, 0, 0], [0, 0, 1], [0, 0, 0]], dtype=bool)
+    y = np.array([1, 1, 0, 0], dtype=np.int8)
+    cs = clauses("g(Y) :- cur_act(X,Y), a(Y).\ng(Y) :- cur_act(X,Y), b(Y).\ng(Y) :- cur_act(X,Y), c(Y).\n")
+    chosen, pruned = extract(m, y, np.ones(4), cs, [0, 1, 2])
+    assert [str(ch.clause) for ch in chosen] == [str(cs[0])] and pruned == 2
+
+
+def test_training_prefers_one_general_clause_to_two_specific_ones_that_say_the_same():
+    # columns: a(Y), b(X) / a(Y), c(X) / a(Y): the third alone explains what the first two do
     m = np.array([[1, 0, 1], [0, 1, 1], [0, 0, 0]], dtype=bool)
     y = np.array([1, 1, 0], dtype=np.int8)
-    cs = clauses("g(Y) :- cur_act(X,Y), a(Y), b(X).\ng(Y) :- cur_act(X,Y), a(Y), c(X).\ng(Y) :- cur_act(X,Y), a(Y).\n")
-    slot_weights = np.array([[0.9, 0.05, 0.04, 0.01], [0.05, 0.9, 0.04, 0.01]])  # slots chose the two specific ones
-    program = extract(m, y, np.ones(3), cs, slot_weights)
-    assert [str(ch.clause) for ch in program] == ["g(Y) :- cur_act(X,Y), a(Y)."]
+    best = fit(m.astype(np.float32), y, np.ones(3), slots=3, seed=0)[0]
+    assert program(best.weights) == [2]
 
 
 def test_equal_columns_are_shown_as_their_simplest_clause():
