@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 NAME = "report"
-HELP = "tables (Markdown, CSV) and plots of env steps to 90 % success per agent and world, from hilp sweep folders"
+HELP = "tables (Markdown, CSV) and plots of env steps to 90 %% success per agent and world, from hilp sweep folders"
 DESCRIPTION = """\
 Reads the runs of one or more hilp sweep folders and writes, into --out (default: the first DIR):
 report.md (the table, also printed), report.csv (one row per run), and curves.png / curves.svg
