@@ -69,6 +69,11 @@ class RunResult:
     def complete(self) -> bool:
         return len(self.steps) >= self.episodes
 
+    @property
+    def first_success(self) -> Optional[int]:
+        """The first real episode (1-based) that reached the goal, or None."""
+        return next((i + 1 for i, s in enumerate(self.success) if s), None)
+
     def reached(self, c: Criterion) -> Optional[tuple]:
         """(env steps, real episode) where the criterion was first met, or None."""
         for i in range(c.window - 1, len(self.success)):
@@ -184,19 +189,20 @@ def _n(x: Optional[float]) -> str:
 
 def markdown(rows: list, c: Criterion, baseline: Optional[str], missing: list) -> str:
     head = f"Env steps to {c}" + (f"; ratios of means to {baseline} on the same world" if baseline else "")
-    lines = [head, "", "| world | agent | reached | env steps to criterion (per seed) | mean ± sd (reached) | mean, all runs | real episodes to criterion |"
+    lines = [head, "", "| world | agent | reached | env steps to criterion (per seed) | mean ± sd (reached) | mean, all runs | real episodes to criterion | first success (real episode) |"
              + (f" ratio to {baseline} |" if baseline else ""),
-             "|---|---|---|---|---|---|---|" + ("---|" if baseline else "")]
+             "|---|---|---|---|---|---|---|---|" + ("---|" if baseline else "")]
     for row in rows:
         per = {s: f"{st:,}" for s, st, _ in row.reached}
         per.update({s: f"> {st:,}" for s, st in row.censored})
         seeds = " · ".join(per[s] for s in sorted(per))
         eps = " · ".join(str(e) for _, _, e in sorted(row.reached)) or "—"
+        first = " · ".join("—" if r.first_success is None else str(r.first_success) for r in row.runs)
         ms = f"{_n(row.mean_reached)} ± {_n(row.sd_reached)}" if row.reached else "—"
         allm = ("≥ " if row.censored else "") + _n(row.bound)
         running = sum(not r.complete for r in row.runs)
         note = f" ({running} unfinished)" if running else ""
-        line = f"| {row.world} | {row.group} | {len(row.reached)}/{len(row.runs)}{note} | {seeds} | {ms} | {allm} | {eps} |"
+        line = f"| {row.world} | {row.group} | {len(row.reached)}/{len(row.runs)}{note} | {seeds} | {ms} | {allm} | {eps} | {first} |"
         if baseline:
             if row.ratio is None:
                 line += " — |" if row.group != baseline else " 1 |"
@@ -214,12 +220,12 @@ def markdown(rows: list, c: Criterion, baseline: Optional[str], missing: list) -
 def csv_text(rows: list, c: Criterion) -> str:
     h = io.StringIO()
     w = csv.writer(h, lineterminator="\n")
-    w.writerow(["world", "agent", "seed", "reached", "env_steps_to_criterion", "real_episodes_to_criterion", "env_steps_total", "real_episodes", "criterion"])
+    w.writerow(["world", "agent", "seed", "reached", "env_steps_to_criterion", "real_episodes_to_criterion", "env_steps_total", "real_episodes", "first_success", "criterion"])
     for row in rows:
         hits = {s: (st, e) for s, st, e in row.reached}
         for r in row.runs:
             st, e = hits.get(r.seed, ("", ""))
-            w.writerow([row.world, row.group, r.seed, int(r.seed in hits), st, e, r.steps[-1], len(r.steps), f"{c.rate}@{c.window}"])
+            w.writerow([row.world, row.group, r.seed, int(r.seed in hits), st, e, r.steps[-1], len(r.steps), r.first_success or "", f"{c.rate}@{c.window}"])
     return h.getvalue()
 
 

@@ -68,9 +68,10 @@ def test_table_has_means_bounds_and_ratios_to_the_baseline(sweep, capsys):
     ilp = next(line for line in md.splitlines() if line.startswith("| room:train | ilp |"))
     hdqn = next(line for line in md.splitlines() if line.startswith("| room:train | hdqn |"))
     assert "| 2/2 |" in ilp and "2,300 · 2,000" in ilp and "2,150 ± 212" in ilp and "23 · 20" in ilp
+    assert ilp.endswith("| 6 · 1 | ≤ 0.36 |")  # first successes: episode 6 and episode 1
     # hdqn seed 0 never gets there: its 6,000 steps are a bound; seed 1 at episode 20, 6,000 steps
     assert "| 1/2 |" in hdqn and "> 6,000 · 6,000" in hdqn and "≥ 6,000" in hdqn
-    assert ilp.endswith("≤ 0.36 |")  # 2,150 / 6,000, and hdqn's true mean is larger
+    # ratio 2,150 / 6,000, and hdqn's true mean is larger
     rows = list(csv.DictReader(open(sweep / "report.csv")))
     assert {(r["agent"], r["seed"], r["reached"], r["env_steps_to_criterion"]) for r in rows} == {
         ("ilp", "0", "1", "2300"), ("ilp", "1", "1", "2000"), ("hdqn", "0", "0", ""), ("hdqn", "1", "1", "6000")}
