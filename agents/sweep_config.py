@@ -283,7 +283,7 @@ def _reference(key: str, ref: dict, values: dict, path: Path, out: Optional[str]
     if not isinstance(ref.get("sweep"), str):
         raise err(key, f"{key!r}: a reference to another sweep's cell names it: {{ sweep = DIR, name = ..., world = ... }}")
     base = Path(out).parent if out is not None else Path(".")
-    folder = Path(ref["sweep"]) if Path(ref["sweep"]).is_absolute() else base / ref["sweep"]
+    folder = (Path(ref["sweep"]) if Path(ref["sweep"]).is_absolute() else base / ref["sweep"]).resolve()
     index = folder / "sweep.json"
     if not index.is_file():
         raise err(key, f"{key!r}: {index} does not exist; run that sweep first (hilp sweep CONFIG --out {folder})")
