@@ -91,8 +91,7 @@ def rebuild(run: Path, world: Optional[str]) -> Callable[[], object]:
 
     state, tensors = read_checkpoint(run)
     saved = state["config"]
-    argv = [a for a in run_settings(run)]
-    args = train_parser().parse_args(_without(argv, ("--rules", "--from", "--world", "--env", "--agent", "--seed", "--out")) + ["--out", str(run)])
+    args = train_parser().parse_args(_without(run_settings(run), ("--rules", "--from", "--world", "--env", "--agent", "--seed", "--out")) + ["--out", str(run)])
     env, agent_name = saved["env"], saved["agent"]
     own = saved.get("world", saved.get("map"))
     target = own if world is None else world

@@ -26,7 +26,6 @@ import csv
 import dataclasses
 import json
 from pathlib import Path
-from typing import Optional
 
 from hilp.logic.errors import HilpError, InputError
 from hilp.logic.fileio import atomic_write_text

@@ -36,8 +36,6 @@ def add_arguments(p) -> None:
 
 
 def run(args) -> int:
-    from pathlib import Path
-
     from hilp.agents import report
     from hilp.logic.errors import InputError
     from hilp.logic.fileio import atomic_write_text, check_output_folder

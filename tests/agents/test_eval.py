@@ -9,10 +9,13 @@ from hilp.cli import main
 FAST = ["--trials", "2", "--room-budget", "8", "--t-max", "6", "--option-learning-starts", "16", "--no-progress"]
 
 
-@pytest.fixture
-def trained(open_map, tmp_path):
-    out = tmp_path / "run"
-    assert main(["train", "--map", open_map, "--agent", "ilp", "--episodes", "4", "--seed", "1", "--out", str(out), *FAST]) == 0
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    """One short ilp run on a two-room map, trained once for the module."""
+    root = tmp_path_factory.mktemp("eval")
+    (root / "open.txt").write_text("; two rooms joined by an open corridor\n#########\n#S..#...#\n#.......#\n#...#..T#\n#########\n")
+    out = root / "run"
+    assert main(["train", "--map", str(root / "open.txt"), "--agent", "ilp", "--episodes", "4", "--seed", "1", "--out", str(out), *FAST]) == 0
     return out
 
 
