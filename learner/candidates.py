@@ -72,6 +72,7 @@ def search(
     seen = set() if seen is None else seen
     refine = refine or refiner.refine
     frontier = [c for c in roots]
+    parent_of: dict[str, tuple] = {}  # clause text -> (its parent's wanted positives, its parent's variables)
     found: list[Candidate] = []
     where = np.asarray(sorted(worlds), dtype=np.int64)
     explained = np.zeros(0, dtype=bool)  # wanted positives derived by a consistent candidate
@@ -117,11 +118,19 @@ def search(
             found.extend(cand for _, _, cand in sorted(inconsistent, key=lambda e: e[0])[: settings.beam])
             break
         picked = _diverse(parents, settings.beam, open_)
+        picked += _carriers(parents, picked, parent_of, wanted, weights, settings.beam)
         chosen = [cand.clause for cand in picked]
         found.extend(picked)
         if 1 < level <= all_children:
             found.extend(cand for _, _, cand in inconsistent)
         frontier = _children(refine, chosen + unsafe, seen)
+        parent_p = {str(cand.clause): (float(weights[cand.ids[wanted[cand.ids]]].sum()), len(cand.clause.variables())) for cand in picked}
+        parent_of = {}
+        for parent in chosen:
+            info = parent_p.get(str(parent))
+            if info is not None:
+                for r in refine(parent):
+                    parent_of.setdefault(str(r), info)
         if not unsafe:
             w = np.asarray(examples.world, dtype=np.int64)
             hit = [w[cand.ids] for cand in picked]
@@ -147,6 +156,28 @@ def _diverse(ranked: list, beam: int, open_: np.ndarray) -> list[Candidate]:
         if fresh.any():
             out.append(cand)
             covered[cand.ids] = True
+    return out
+
+
+def _carriers(parents: list, picked: list, parent_of: dict, wanted: np.ndarray, weights: np.ndarray, beam: int) -> list[Candidate]:
+    """Up to ``beam`` more clauses to refine: those whose last literal brings in a new variable and
+    loses none of its parent's wanted positives (FOIL's determinate literals).
+
+    Such a literal excludes nothing, so precision never ranks it, yet a later literal on its new
+    variable may be what separates the examples (``q(Y,T)`` before ``e(T)``).
+    """
+    taken = {str(c.clause) for c in picked}
+    out = []
+    for _, cand in parents:
+        key = str(cand.clause)
+        info = parent_of.get(key)
+        if key in taken or info is None:
+            continue
+        p = float(weights[cand.ids[wanted[cand.ids]]].sum())
+        if p >= info[0] - 1e-9 and len(cand.clause.variables()) > info[1]:
+            out.append(cand)
+            if len(out) >= beam:
+                break
     return out
 
 

@@ -47,3 +47,9 @@ def nav():
 def chain():
     d = synthetic.DATA / "chain"
     return Domain("chain", d / "signature.lp", d / "reference.lp", synthetic.chain_log)
+
+
+@pytest.fixture(scope="session")
+def hold():
+    d = synthetic.DATA / "hold"
+    return Domain("hold", d / "signature.lp", d / "reference.lp", synthetic.hold_log)

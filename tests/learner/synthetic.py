@@ -150,3 +150,39 @@ def chain_log(n: int, seed: int = 0, noise: float = 0.0, steps: int = 12) -> lis
                 break
         episode += 1
     return out
+
+
+# -- hold: a precondition that asks for two held items at once (one event predicate used twice) ----
+def hold_log(n: int, seed: int = 0, noise: float = 0.0, steps: int = 12) -> list[Transition]:
+    rng = random.Random(seed)
+    out: list[Transition] = []
+    episode = 0
+    while len(out) < n:
+        boxes = list(range(1, rng.randint(4, 7) + 1))
+        items = [f"i{k}" for k in range(1, rng.randint(3, 6) + 1)]
+        need_a = {b: rng.choice(items) for b in boxes}
+        need_b = {b: rng.choice(items) for b in boxes}
+        inside = {b: rng.choice(items) for b in boxes if rng.random() < 0.6}
+        props = (
+            {atom("needs_a", b, i) for b, i in need_a.items()}
+            | {atom("needs_b", b, i) for b, i in need_b.items()}
+            | {atom("contains", b, i) for b, i in inside.items()}
+        )
+        at, held, opened = boxes[0], set(rng.sample(items, rng.randint(1, 2))), {boxes[0]}
+        for _ in range(steps):
+            target = rng.choice(boxes)
+            ok = need_a[target] in held and need_b[target] in held
+            if ok and rng.random() < noise:
+                ok = False
+            before = frozenset(props | {atom("open_box", at)} | {atom("holds", i) for i in held} | {atom("opened", b) for b in opened})
+            if ok:
+                at = target
+                opened = opened | {target}
+                if target in inside:
+                    held = held | {inside[target]}
+            after = frozenset(props | {atom("open_box", at)} | {atom("holds", i) for i in held} | {atom("opened", b) for b in opened})
+            out.append(Transition(before, atom("open_box", target), after, ok, episode=episode, env="hold:synthetic"))
+            if len(out) == n:
+                break
+        episode += 1
+    return out

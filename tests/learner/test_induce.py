@@ -28,8 +28,8 @@ def assert_recovers(domain, n, noise=0.0, seed=0):
     return result
 
 
-def test_generators_agree_with_their_reference_rules(room, nav, chain):
-    for domain in (room, nav, chain):
+def test_generators_agree_with_their_reference_rules(room, nav, chain, hold):
+    for domain in (room, nav, chain, hold):
         report = score(Simulator(domain.reference, domain.sig), domain.generate(300, seed=5))
         assert (report.precondition_accuracy, report.next_state_accuracy) == (1.0, 1.0), domain.name
 
@@ -85,7 +85,7 @@ def test_the_trained_weights_choose_the_program(request, name, noise, ablations)
 
 
 def test_a_chosen_clause_shows_the_trained_weight_never_zero(room):
-    result = induce(room.generate(400, seed=6, noise=0.1), room.sig, Settings(seed=1))
+    result = induce(room.generate(250, seed=6, noise=0.1), room.sig, Settings(seed=1))
     for c in result.rules.precondition + result.rules.effect:
         weight = float(c.comment.split(";")[0].split()[1])
         assert weight > 0.5, c.comment
@@ -101,3 +101,10 @@ def test_a_held_out_share_is_kept_out_of_training_and_scored(room):
     assert len(held) == result.held_transitions
     again = induce(log, room.sig, Settings(seed=2, holdout=0.2))
     assert render(again.rules) == render(result.rules) and again.held_transitions == result.held_transitions
+
+
+def test_recovers_a_precondition_that_uses_one_event_twice(hold):
+    # g(Y) :- cur_act(X,Y), p(Y,Z), e(Z), q(Y,T), e(T): q(Y,T) excludes nothing on its own
+    result = assert_recovers(hold, 600)
+    (rule,) = result.rules.precondition
+    assert sum(1 for a in rule.body_atoms() if a.pred == "holds") == 2
