@@ -24,7 +24,7 @@ import io
 import json
 import re
 import statistics
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
 
@@ -136,7 +136,7 @@ class Row:
     runs: list
     reached: list  # (seed, steps, episode) of runs that met the criterion
     censored: list  # (seed, total steps) of the others
-    ratio: Optional[tuple] = None  # (relation, value) to the baseline
+    ratio: dict = field(default_factory=dict)  # baseline -> (relation, value); value None: both censored
 
     @property
     def mean_reached(self) -> Optional[float]:
@@ -152,7 +152,7 @@ class Row:
         return statistics.mean([s for _, s, _ in self.reached] + [s for _, s in self.censored])
 
 
-def summarise(runs: list, c: Criterion, baseline: Optional[str] = None) -> list:
+def summarise(runs: list, c: Criterion, baselines: tuple = ()) -> list:
     groups: dict = {}
     for r in runs:
         groups.setdefault((r.world, r.group), []).append(r)
@@ -167,7 +167,7 @@ def summarise(runs: list, c: Criterion, baseline: Optional[str] = None) -> list:
             else:
                 reached.append((r.seed, hit[0], hit[1]))
         rows.append(Row(world, group, rs, reached, censored))
-    if baseline is not None:
+    for baseline in baselines:
         if not any(r.group == baseline for r in rows):
             raise InputError("--baseline", f"no runs of {baseline!r}; the groups are {', '.join(sorted({r.group for r in rows}))}")
         base = {r.world: r for r in rows if r.group == baseline}
@@ -177,9 +177,9 @@ def summarise(runs: list, c: Criterion, baseline: Optional[str] = None) -> list:
                 continue
             mine, theirs = bool(row.censored), bool(b.censored)
             if mine and theirs:
-                row.ratio = ("", None)
+                row.ratio[baseline] = ("", None)
             else:
-                row.ratio = ("≤" if theirs else "≥" if mine else "=", row.bound / b.bound)
+                row.ratio[baseline] = ("≤" if theirs else "≥" if mine else "=", row.bound / b.bound)
     return rows
 
 
@@ -187,11 +187,11 @@ def _n(x: Optional[float]) -> str:
     return "—" if x is None else f"{x:,.0f}"
 
 
-def markdown(rows: list, c: Criterion, baseline: Optional[str], missing: list) -> str:
-    head = f"Env steps to {c}" + (f"; ratios of means to {baseline} on the same world" if baseline else "")
+def markdown(rows: list, c: Criterion, baselines: tuple, missing: list) -> str:
+    head = f"Env steps to {c}" + (f"; ratios of means (all runs) to {' and '.join(baselines)} on the same world" if baselines else "")
     lines = [head, "", "| world | agent | reached | env steps to criterion (per seed) | mean ± sd (reached) | mean, all runs | real episodes to criterion | first success (real episode) |"
-             + (f" ratio to {baseline} |" if baseline else ""),
-             "|---|---|---|---|---|---|---|---|" + ("---|" if baseline else "")]
+             + "".join(f" ratio to {b} |" for b in baselines),
+             "|---|---|---|---|---|---|---|---|" + "---|" * len(baselines)]
     for row in rows:
         per = {s: f"{st:,}" for s, st, _ in row.reached}
         per.update({s: f"> {st:,}" for s, st in row.censored})
@@ -203,11 +203,11 @@ def markdown(rows: list, c: Criterion, baseline: Optional[str], missing: list) -
         running = sum(not r.complete for r in row.runs)
         note = f" ({running} unfinished)" if running else ""
         line = f"| {row.world} | {row.group} | {len(row.reached)}/{len(row.runs)}{note} | {seeds} | {ms} | {allm} | {eps} | {first} |"
-        if baseline:
-            if row.ratio is None:
+        for baseline in baselines:
+            if baseline not in row.ratio:
                 line += " — |" if row.group != baseline else " 1 |"
             else:
-                rel, v = row.ratio
+                rel, v = row.ratio[baseline]
                 line += " no bound (both censored) |" if v is None else f" {rel} {v:.2f} |"
         lines.append(line)
     if any(not r.complete for row in rows for r in row.runs):

@@ -16,7 +16,7 @@ its total steps stand as a bound ("> N"), means that include one are marked "≥
 --baseline agent are "≤" or "≥" accordingly (none when both sides are censored).
 
 examples:
-  hilp report runs/room --baseline hdqn
+  hilp report runs/room --baseline hdqn --baseline sdrl
   hilp report runs/room runs/room-transfer --world test1 --world test2 --baseline ilp
   hilp report runs/room-subtasks --metric subtask_success_rate
   hilp report runs/room --criterion 0.8@10 --out runs/room/report-80
@@ -28,7 +28,7 @@ def add_arguments(p) -> None:
 
     p.add_argument("dirs", nargs="+", metavar="DIR", help="hilp sweep output folders")
     p.add_argument("--criterion", default="0.9@20", metavar="RATE@WINDOW", help="success criterion (default 0.9@20: 90 %% of the last 20 real episodes)")
-    p.add_argument("--baseline", metavar="AGENT", help="the agent (a cell name, as the table shows it) whose mean the others are divided by")
+    p.add_argument("--baseline", action="append", default=[], metavar="AGENT", help="an agent (a cell name, as the table shows it) whose mean the others are divided by (repeatable: a column each)")
     p.add_argument("--world", action="append", default=[], metavar="WORLD", help="only these worlds, as ENV:WORLD or WORLD (repeatable; default all)")
     p.add_argument("--agent", action="append", default=[], metavar="AGENT", help="only these agents (repeatable; default all)")
     p.add_argument("--metric", choices=METRICS, default="success", help="what the plot shows (default success, windowed)")
@@ -53,8 +53,8 @@ def run(args) -> int:
     runs = [r for r in runs if (not worlds or r.world in worlds) and (not args.agent or r.group in args.agent)]
     if not runs:
         raise InputError(args.dirs[0], "no run has logged a real episode yet" + (" (among the worlds and agents asked for)" if args.world or args.agent else ""))
-    rows = report.summarise(runs, c, args.baseline)
-    text = report.markdown(rows, c, args.baseline, missing)
+    rows = report.summarise(runs, c, tuple(args.baseline))
+    text = report.markdown(rows, c, tuple(args.baseline), missing)
     out.mkdir(parents=True, exist_ok=True)
     atomic_write_text(out / "report.md", text)
     atomic_write_text(out / "report.csv", report.csv_text(rows, c))

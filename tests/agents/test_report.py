@@ -84,10 +84,9 @@ def test_ratio_the_other_way_and_none_when_both_are_censored(tmp_path):
     from hilp.agents.report import load_runs, summarise
 
     s = make_sweep(tmp_path / "s", {("train", "a", 0): (NEVER, 100), ("train", "b", 0): (ILP1, 100), ("train", "c", 0): (NEVER, 50)})
-    rows = {r.group: r for r in summarise(load_runs([s])[0], Criterion(), "b")}
-    assert rows["a"].ratio == ("≥", 3000 / 2000)
-    rows = {r.group: r for r in summarise(load_runs([s])[0], Criterion(), "c")}
-    assert rows["a"].ratio == ("", None)
+    rows = {r.group: r for r in summarise(load_runs([s])[0], Criterion(), ("b", "c"))}
+    assert rows["a"].ratio == {"b": ("≥", 3000 / 2000), "c": ("", None)}
+    assert rows["b"].ratio["c"] == ("≤", 2000 / 1500)
 
 
 def test_several_sweeps_worlds_and_agents_can_be_picked(sweep, tmp_path, capsys):
