@@ -120,19 +120,22 @@ class _Raising(argparse.ArgumentParser):
         raise HilpError(message)
 
 
-_PARSER: Optional[argparse.ArgumentParser] = None
+_PARSERS: dict = {}  # registered domain names -> parser
 
 
 def train_parser() -> argparse.ArgumentParser:
-    """``hilp train``'s own parser (every flag it takes, the domains' included)."""
-    global _PARSER
-    if _PARSER is None:
+    """``hilp train``'s own parser (every flag it takes, those of every registered domain included;
+    built again when a domain has been installed since)."""
+    from . import domain
+
+    key = tuple(domain.names())
+    if key not in _PARSERS:
         from hilp.commands import train
 
         p = _Raising(prog="hilp train", add_help=False, allow_abbrev=False)
         train.add_arguments(p)
-        _PARSER = p
-    return _PARSER
+        _PARSERS[key] = p
+    return _PARSERS[key]
 
 
 def _flags() -> dict:
