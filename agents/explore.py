@@ -18,10 +18,14 @@ so the search is over a few dozen abstract states.
    again and the learner sees the rule confirmed, not one example that an immature option's
    failures at the same lock outweigh. A candidate is a state s of the search and a frontier object F related to the
    object of s's subgoal by a known property (F is next to where the robot would be), where the
-   pair (key of s, subgoal F) has had fewer than ``max_tries`` real attempts. The least tried
-   candidate is taken, the nearest among equals (an early failure may be the option's, not the
-   world's, so every candidate gets its second try before any gets a third): its plan, then F itself — predicted achievable or not, which is how a first lock gets
-   opened with the key in hand: the model plans the walk to the key and back to the lock.
+   pair (key of s, subgoal F) has had fewer than ``max_tries`` real attempts. A candidate the
+   rules predict achievable comes first (a lock with its key in hand before the same lock
+   without), then the least tried, the nearest among equals (an early failure may be the
+   option's, not the world's, so every candidate gets its second try before any gets a third):
+   its plan, then F itself — predicted achievable or not, which is how a first lock gets opened
+   with the key in hand: the model plans the walk to the key and back to the lock. When every
+   candidate has had its ``max_tries``, one the rules predict achievable is still taken (the
+   least tried): it is the only way on, and giving it up leaves the agent nothing to learn from.
 3. ``None`` when neither exists (the high level's own ε-greedy choice then decides).
 
 Nothing here knows a domain: objects, properties and keys come from the signature and the state.
@@ -95,7 +99,8 @@ def related(known: frozenset, a: Atom, b: Atom) -> bool:
     return any(xa & set(p.args) and xb & set(p.args) for p in known)
 
 
-def direct(start: frozenset, goal: frozenset, nodes: dict, known: frozenset, entered: dict, tries: dict, signature: Signature, offer: Callable, max_tries: int = 6, visits: int = 1, target: Optional[tuple] = None) -> tuple:
+def direct(start: frozenset, goal: frozenset, nodes: dict, known: frozenset, entered: dict, tries: dict, signature: Signature, offer: Callable, max_tries: int = 6, visits: int = 1, target: Optional[tuple] = None,
+           predict: Optional[Callable] = None) -> tuple:
     """(next subgoal, why, frontier target) — toward the goal, toward the frontier, or (None, "none", None).
 
     ``target`` is the frontier pair (state key, subgoal) chosen earlier in the episode: it is kept
@@ -114,15 +119,28 @@ def direct(start: frozenset, goal: frozenset, nodes: dict, known: frozenset, ent
     if not frontier:
         return None, "none", None
     props = observed_properties(known, signature)
-    best = None
-    for k, node in nodes.items():  # breadth-first order: nearest first among the least tried
+    candidates = []  # (state key, frontier subgoal, tries), breadth-first: nearest first
+    for k, node in nodes.items():
         here = current_subgoal(node.state, signature)
         for f in sorted(frontier, key=str):
-            n = tries.get((k, str(f)), 0)
-            if f != here and n < max_tries and related(props, here, f) and (best is None or n < best[0]):
-                best = (n, k, f)
-    if best is None:
+            if f != here and related(props, here, f):
+                candidates.append((k, f, tries.get((k, str(f)), 0)))
+    if not candidates:
         return None, "none", None
-    _, k, f = best
+    expected = set()
+    if predict is not None:
+        by_state: dict = {}
+        for k, f, _ in candidates:
+            by_state.setdefault(k, []).append(f)
+        for k, fs in by_state.items():
+            expected |= {(k, str(f)) for f, p in zip(fs, predict(nodes[k].state, fs)) if p.success}
+    fresh = [((k, str(f)) not in expected, n, i, k, f) for i, (k, f, n) in enumerate(candidates) if n < max_tries]  # predicted achievable first, least tried, nearest
+    if fresh:
+        _, _, _, k, f = min(fresh, key=lambda c: c[:3])
+    else:  # every candidate had its tries: keep at one the rules call achievable, the only way on
+        left = [(n, i, k, f) for i, (k, f, n) in enumerate(candidates) if (k, str(f)) in expected]
+        if not left:
+            return None, "none", None
+        _, _, k, f = min(left, key=lambda c: c[:2])
     steps = path_to(nodes, k)
     return (steps[0] if steps else f), "frontier", ((k, f) if steps else None)

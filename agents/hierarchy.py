@@ -3,7 +3,10 @@ solving them through the subtask solver, the subtask table giving eq. (2)'s extr
 
 :meth:`Hierarchy.real_episode` is the real-episode branch of Algorithm 1 (lines 4–17, 23–25): reset,
 label, choose p ε-greedily among the subgoals on offer, attempt it K times, update t and n,
-compute r_e, move to ŝ' (ŝ itself when every trial failed), update Q. The episode ends when the
+compute r_e, move to ŝ' (ŝ itself when every trial failed), update Q. An agent with a transition
+model (``ilp``) leaves out of t and n the attempts its rules say will fail and that do fail
+(:meth:`Hierarchy.expects`), and out of the option's training those whose failure its rules
+explain by the events of the state (:meth:`Hierarchy.learns`). The episode ends when the
 domain's goal (a set of atoms, e.g. ``{reach_room(16)}``) holds or after ``t_max``
 high-level steps. Reaching the goal adds ``goal_bonus`` to that step's r_e (the paper gives 10 for
 finishing the robot-navigation task, Appendix D; hilp does the same in every domain).
@@ -105,11 +108,16 @@ class Hierarchy:
             offered = d.subgoals(state)
             p = self.choose(state, offered, eps)
             here = current_subgoal(state, d.signature)
-            att = attempt(d, p, self.option, c.trials, d.budget, self.rng, learn=True, epsilon=self.trial_epsilon)
+            expect = self.expects(state, p)
+            att = attempt(d, p, self.option, c.trials, d.budget, self.rng, learn=self.learns(state, p), epsilon=self.trial_epsilon)
             t = att.transition
-            self.table.record(here, p, att.outcomes, att.success_reward)
+            if expect is False and not t.success:  # a failure the rules foresaw: no evidence about the option
+                r = min(self.table.extrinsic(here, p), -c.reward.xi0)
+            else:
+                self.table.record(here, p, att.outcomes, att.success_reward)
+                r = self.table.extrinsic(here, p)
             done = goal_holds(goal, t.next_state)
-            r = self.table.extrinsic(here, p) + (c.goal_bonus if done else 0.0)
+            r += c.goal_bonus if done else 0.0
             self.observe(t, r, done)
             self.q.update(state, p, r, t.next_state, [] if done else d.subgoals(t.next_state), done)
             out.transitions.append(replace(t, episode=self.real_episodes))
@@ -137,6 +145,20 @@ class Hierarchy:
         """The option's ε in trial k of K: its own schedule, rising to k/K as trials keep failing,
         so an attempt exploits what the option knows first and explores when that does not work."""
         return max(self.option.epsilon, k / trials)
+
+    def expects(self, state: frozenset, subgoal) -> Optional[bool]:
+        """What the agent's transition model says of attempting ``subgoal`` in ``state``: True
+        (achievable), False (it will fail), None (no model: every agent but ``ilp``).
+
+        An attempt the model says will fail, and that fails, is kept out of the subtask table and
+        earns at most −ξ0, as a predicted failure does in a model episode (the paper's Algorithm 1
+        counts every attempt; docs/train.md says why hilp departs from it)."""
+        return None
+
+    def learns(self, state: frozenset, subgoal) -> bool:
+        """Whether the option trains on the trials of attempting ``subgoal`` from ``state`` (always,
+        but where :meth:`ILPAgent.foreseen` says the rules explain the failure by the events)."""
+        return True
 
     def observe(self, t: Transition, reward: float, done: bool) -> None:
         """A hook for agents that learn from each real transition (the base learns nothing more)."""

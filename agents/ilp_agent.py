@@ -24,13 +24,22 @@ Real episodes are directed by planning in the learned rules (:mod:`.explore`): w
 1 − ε the agent attempts the first subgoal of the shortest plan, in the current rules, to the goal;
 when the rules know no way there, the first subgoal of a plan to a frontier (a room named by a
 known corridor or lock and entered fewer than ``frontier_visits`` times, attempted from a state
-from which it was tried fewer than ``frontier_tries`` times; the target is kept for the episode).
+from which it was tried fewer than ``frontier_tries`` times, those the rules predict achievable
+first, and one of those beyond the cap when no other is left; the target is kept for the episode).
 A subgoal the rules predicted achievable that failed ``replan_after`` times in this episode is
 left out of the plans for the rest of it (the rules are re-learned after it). Otherwise
 (probability ε, or no plan), the ε-greedy choice of the Q table among the subgoals on offer that
 the current rules predict achievable (all of them while there are no rules, or none is
 predicted), except for a share ``try_unpredicted`` of the ε-draws, which are among all the
 subgoals on offer.
+
+Three departures from the paper's Algorithm 1, for what the rules already explain (docs/train.md,
+"ilp from scratch on test1"): an attempt the rules predict to fail, and that fails, is not counted
+in t(p, p') and n(p, p') and earns at most −ξ0 (:meth:`ILPAgent.expects`); the option is not
+trained on an attempt whose failure the rules explain by the events of the state — a lock tried
+with another key than the one that opens it (:meth:`ILPAgent.foreseen`); and the rule model does
+not learn from a failure of a subgoal from a state in which it has succeeded
+(:meth:`RuleModel.training_set`).
 """
 
 from __future__ import annotations
@@ -52,7 +61,7 @@ class ILPConfig:
     model_episodes: int = 1  # episodes in the learned model after each real episode (Algorithm 1 alternates 1:1)
     try_unpredicted: float = 0.2  # share of real exploratory draws among subgoals the rules call unachievable
     plan: bool = True  # direct real episodes by plans in the learned rules (to the goal, else to a frontier room)
-    frontier_tries: int = 20  # real attempts of a frontier subgoal from one symbolic state before it is given up (least tried first)
+    frontier_tries: int = 20  # real attempts of a frontier subgoal from one symbolic state before it is given up (least tried first), unless the rules call it achievable and no other is left
     replan_after: int = 2  # failures in one episode of a subgoal the rules call achievable before plans avoid it
     frontier_visits: int = 3  # a room stays on the frontier until entered this many times in real episodes
     model: ModelConfig = field(default_factory=ModelConfig)  # rule model
@@ -69,7 +78,8 @@ class ILPAgent(Hierarchy):
         comments and clause order the run's ``rules.lp`` keeps for the clauses it keeps."""
         super().__init__(domain, config, seed)
         self.ilp = ilp
-        self.model = RuleModel(domain.signature, rules, ilp.model, seed, rules_text)
+        self.model = RuleModel(domain.signature, rules, ilp.model, seed, rules_text, frozenset(domain.ignore))
+        self.event_sets: dict = {}  # the event sets of real states seen so far (ignored events aside), in order
         self.rules_from: Optional[str] = None  # the start file's path, for the header of DIR/rules.lp
         self.model_episodes_played = 0
         self.tries: dict = {}  # (state key, subgoal) -> real attempts, for the frontier
@@ -93,14 +103,46 @@ class ILPAgent(Hierarchy):
         d = self.domain
         start = state | self.known
         nodes = explore.search(start, self.model.predict_many, d.subgoals, self.q.key, frozenset(d.ignore), frozenset(k for k, n in self.failed.items() if n >= self.ilp.replan_after))
-        step, why, self.target = explore.direct(start, d.goal, nodes, self.known, self.entered, self.tries, d.signature, d.subgoals, self.ilp.frontier_tries, self.ilp.frontier_visits, self.target)
+        step, why, self.target = explore.direct(start, d.goal, nodes, self.known, self.entered, self.tries, d.signature, d.subgoals, self.ilp.frontier_tries, self.ilp.frontier_visits, self.target,
+                                                self.model.predict_many)
         return step, why
 
     def real_episode(self, episodes: int) -> EpisodeResult:
         self.failed, self.target = {}, None
         return super().real_episode(episodes)
 
+    def expects(self, state: frozenset, subgoal) -> Optional[bool]:
+        """The current rules' prediction for ``subgoal`` from ``state`` (every property seen on this
+        map added), None while there are no rules. A lock tried without its key is a failure the
+        rules explain: counting it in t(p, p') would condemn the subtask the key makes achievable
+        (eq. (2) pools every key held), and training the option on it teaches the option, which
+        does not see the key, that the door is a wall."""
+        if not self.model.n_rules:
+            return None
+        return self.model.predict(canonical_state(state | self.known, self.domain.ignore), subgoal).success
+
+    def foreseen(self, state: frozenset, subgoal) -> bool:
+        """The rules say ``subgoal`` fails from ``state`` but succeeds from the same place with
+        another set of events seen on this map (another key held): a failure the events explain,
+        which the option, which does not see them, should not be trained on. Where the rules know
+        no way at all (no lock clause learned yet) the option keeps learning from its trials."""
+        if self.expects(state, subgoal) is not False:
+            return False
+        here = canonical_state(state | self.known, self.domain.ignore)
+        events = self._events(here)
+        base = here - events
+        return any(self.model.predict(base | other, subgoal).success for other in list(self.event_sets)[-50:] if other != events)
+
+    def _events(self, state: frozenset) -> frozenset:
+        sig = self.domain.signature
+        return frozenset(a for a in state if sig.role_of(a) == "event" and a.pred not in self.domain.ignore)
+
+    def learns(self, state: frozenset, subgoal) -> bool:
+        return not self.foreseen(state, subgoal)
+
     def observe(self, t: Transition, reward: float, done: bool) -> None:
+        for s in (t.state, t.next_state):
+            self.event_sets.setdefault(self._events(s), None)
         k = (self.q.key(t.state), str(t.subgoal))
         if not t.success and self.model.n_rules and self.model.predict(canonical_state(t.state | self.known, self.domain.ignore), t.subgoal).success:
             self.failed[k] = self.failed.get(k, 0) + 1  # the rules said it would work

@@ -10,7 +10,8 @@ refinement-on-unexplained (Appendix A). Re-learning only when something is unexp
 cost to a handful of fits per run. An unexplained success (something the rules do not know yet,
 such as the first lock opened) triggers a fit after ``min_gap`` real episodes; unexplained failures
 alone — mostly an immature option failing where the rules say the subgoal is achievable, which no
-rule can explain — only every ``refit_gap`` episodes.
+rule can explain — only every ``refit_gap`` episodes. A failure from a state in which the same
+subgoal has succeeded is left out of what the learner sees (:meth:`RuleModel.training_set`).
 
 Predictions (:meth:`RuleModel.predict`) always come from the current ``.lp`` rules through
 :class:`hilp.logic.simulate.Simulator` — never from a Python copy of the dynamics — and are cached
@@ -56,8 +57,9 @@ class RuleModel:
     """B, the current rules and their simulator; re-learned when a transition is unexplained."""
 
     def __init__(self, signature: Signature, rules: Optional[RuleFile] = None, config: ModelConfig = ModelConfig(), seed: int = 0,
-                 start_text: Optional[str] = None):
+                 start_text: Optional[str] = None, ignore: frozenset = frozenset()):
         self.signature = signature
+        self.ignore = frozenset(ignore)  # event predicates that do not tell states apart for the precondition (the high level's)
         self.start_text = start_text  # the text of the file ``rules`` was read from, whose writing the model's text keeps
         self.start_scripts = rules is not None and bool(rules.scripts)  # it was read with --allow-scripts
         self.config = config
@@ -117,7 +119,7 @@ class RuleModel:
         due = (self.pending_successes and gap >= self.config.min_gap) or (self.pending and gap >= self.config.refit_gap)
         if not due:
             return False
-        transitions = [t for t, n in self.counts.items() for _ in range(min(n, 20))]
+        transitions = self.training_set()
         if not any(t.success for t in transitions):
             return False
         rules = learn_rules(transitions, self.signature, self.seed + self.fits)
@@ -130,6 +132,19 @@ class RuleModel:
         self.pending, self.pending_successes = len(bad), 0
         log.info("rule model fit %d: %d rules, %d of %d distinct transitions unexplained", self.fits, self.n_rules, self.pending, len(self.counts))
         return changed
+
+    def training_set(self) -> list:
+        """B as the learner sees it: each distinct transition as often as seen (at most 20 times),
+        less the failures of a subgoal from a state — the events the high level ignores aside —
+        in which the same subgoal has succeeded. The precondition is a function of the symbolic
+        state (Section 4.1), so one success shows it holds there, and a failure there is the
+        option's, not the world's: counted as a negative, an immature option's failures at a
+        lock it has opened outweigh the openings and the learner drops the lock's clause."""
+        def key(t: Transition) -> tuple:
+            return frozenset(a for a in t.state if a.pred not in self.ignore), t.subgoal
+
+        achieved = {key(t) for t in self.counts if t.success}
+        return [t for t, n in self.counts.items() if t.success or key(t) not in achieved for _ in range(min(n, 20))]
 
     # -- model episodes --------------------------------------------------------------------------
     def predict(self, state: frozenset, subgoal) -> Prediction:
