@@ -38,6 +38,7 @@ from hilp.logic.fileio import atomic_open, atomic_write_text
 from hilp.logic.rulefile import signature_header
 
 from .hierarchy import AgentConfig, EpisodeResult
+from .oracle_option import label as oracle_label
 
 log = logging.getLogger(__name__)
 
@@ -56,13 +57,19 @@ class TrainConfig:
     seed: int = 0  # seed of every random choice: the same seed gives the same run
     curve_every: int = 10  # real episodes between redraws of curve.png
     from_run: Optional[str] = None  # a finished run whose rules, options and subtask statistics this one starts from
+    option: str = "learned"  # low level: learned (the domain's learned option) or oracle (an ablation: agents/oracle_option.py)
 
 
 def make_agent(cfg: TrainConfig, agent_cfg: AgentConfig, ilp_cfg=None, rules_path: Optional[str] = None, domain_settings=None, sdrl_cfg=None):
     """The agent ``cfg.agent`` on a fresh domain ``cfg.env`` (world ``cfg.world``, ``domain_settings``),
     started from ``rules_path`` (rules only) or from the run ``cfg.from_run`` (rules, options and
     subtask statistics)."""
+    from .oracle_option import check_kind, use_oracle
+
+    check_kind(cfg.option)
     agent = _new_agent(cfg, agent_cfg, ilp_cfg, rules_path, domain_settings, sdrl_cfg)
+    if cfg.option == "oracle":
+        use_oracle(agent, agent_cfg.pretrain)
     if cfg.from_run is not None:
         transfer_from(agent, Path(cfg.from_run))
     return agent
@@ -154,7 +161,8 @@ class Run:
         saved = state["config"]
         if "world" not in saved:  # checkpoints written before --world named it "map"
             saved["world"] = saved.get("map")
-        for key in ("env", "world", "agent", "seed"):
+        saved.setdefault("option", "learned")  # checkpoints written before --option
+        for key in ("env", "world", "agent", "seed", "option"):
             if saved.get(key) != getattr(self.cfg, key):
                 raise HilpError(f"{ck}: the run was started with --{key} {saved.get(key)}, not {getattr(self.cfg, key)}")
         try:
@@ -179,7 +187,7 @@ class Run:
         if text is None:
             return
         start = getattr(self.agent, "rules_from", None)
-        header = (f"% Rules learned by hilp train --agent {self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}, after {self.agent.real_episodes} real episodes.\n"
+        header = (f"% Rules learned by hilp train --agent {self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}{oracle_label(self.cfg.option)}, after {self.agent.real_episodes} real episodes.\n"
                   + (f"% Started from the rule file {start}.\n" if start else "")
                   + "".join(f"% {line}\n" for line in signature_header(self.cfg.env, self.agent.domain.signature.path).splitlines()))
         atomic_write_text(self.out / "rules.lp", header + text)
@@ -267,7 +275,7 @@ class Run:
             self._checkpoint()
             played += 1
             if self.agent.real_episodes % self.cfg.curve_every == 0 or self.agent.real_episodes == self.cfg.episodes:
-                plot_curve(self.metrics_path, self.out / "curve.png", f"{self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}")
+                plot_curve(self.metrics_path, self.out / "curve.png", f"{self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}{oracle_label(self.cfg.option, True)}")
             if progress:
                 progress(self)
 

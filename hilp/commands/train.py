@@ -28,6 +28,11 @@ examples:
   hilp train --env room --world test1 --agent ilp --from runs/ilp --out runs/transfer
   hilp train --env room --world train --agent ilp --episodes 300 --out runs/ilp --resume
   hilp train --env robot_nav --layout train --agent hdqn --pretrain 120000 --robot-nav-ppo-lr 1e-3 --out runs/nav
+  hilp train --env minigrid --world MiniGrid-DoorKey-8x8-v0 --agent ilp --option oracle --out runs/mg-oracle
+
+--option oracle is an ablation, never the default: the domain's oracle low level (the one hilp
+record runs) in place of the learned option, so that only the high level learns; the run's
+config.json, checkpoint, rules.lp header, curve title and closing line say so.
 
 Every setting of the hierarchy, the agents and each domain is a flag below; a domain's settings
 (--room-..., --robot-nav-..., and those of any plug-in domain) apply when --env names it.
@@ -47,6 +52,9 @@ def add_arguments(p) -> None:
     p.add_argument("--agent", choices=AGENTS, default="ilp", help="agent (default ilp)")
     p.add_argument("--episodes", type=int, default=100, metavar="N", help="real episodes; model episodes come on top (default 100)")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (default 0)")
+    from hilp.agents.oracle_option import DEFAULT, HELP, KINDS
+
+    p.add_argument("--option", choices=KINDS, default=DEFAULT, help=HELP)
     p.add_argument("--out", "-o", required=True, metavar="DIR", help="output folder")
     p.add_argument("--rules", metavar="FILE", help="transfer of rules only: start the ilp agent from this rule file (a run's rules.lp, or rules edited by hand)")
     p.add_argument("--from", dest="from_run", metavar="RUN", help="transfer of rules, options and subtask statistics: start from the finished run in folder RUN (same --env; the ilp agent takes RUN/rules.lp)")
@@ -102,7 +110,7 @@ def run(args) -> int:
             name = Path(given).name
             if name in ("rules.lp", "rule-changes.txt", "transitions.jsonl", "metrics.csv", "checkpoint.json", "curve.png") or name.startswith("checkpoint-"):
                 raise OutputError(f"{given}: is an input, and the run in {args.out} writes its {name}; choose another --out")
-    cfg = TrainConfig(env=args.env, world=world, agent=args.agent, episodes=args.episodes, seed=args.seed, from_run=args.from_run)
+    cfg = TrainConfig(env=args.env, world=world, agent=args.agent, episodes=args.episodes, seed=args.seed, from_run=args.from_run, option=args.option)
     agent_cfg = config_from_arguments(args, AgentConfig, "")
     ilp_cfg = config_from_arguments(args, ILPConfig, "ilp")
     sdrl_cfg = config_from_arguments(args, SDRLConfig, "sdrl")
@@ -122,7 +130,7 @@ def run(args) -> int:
     run.start(args.resume)
     if fresh or not (Path(args.out) / "config.json").exists():
         local = lambda p: str(Path(p).resolve()) if p is not None and Path(p).exists() else p  # noqa: E731 (files: absolute, so the config works from anywhere)
-        top = {"env": cfg.env, "world": local(cfg.world), "agent": cfg.agent, "episodes": cfg.episodes, "seed": cfg.seed, "rules": local(args.rules), "from": local(args.from_run)}
+        top = {"env": cfg.env, "world": local(cfg.world), "agent": cfg.agent, "episodes": cfg.episodes, "seed": cfg.seed, "rules": local(args.rules), "from": local(args.from_run), "option": cfg.option}
         runlog.write_config(args.out, runlog.resolved(top, [("", agent_cfg), ("ilp", ilp_cfg), ("sdrl", sdrl_cfg), (_prefix(args.env), settings)]))
     bar = None
     if not args.no_progress:
@@ -153,6 +161,8 @@ def run(args) -> int:
         run.episode_log.close()
         if bar is not None:
             bar.close()
-    print(f"{cfg.agent} on {cfg.env}:{cfg.world}: {agent.real_episodes} real episodes, {agent.env_steps} env steps, "
+    from hilp.agents.oracle_option import label
+
+    print(f"{cfg.agent} on {cfg.env}:{cfg.world}{label(cfg.option)}: {agent.real_episodes} real episodes, {agent.env_steps} env steps, "
           f"success over the last {len(run.recent)} real episodes {run.success_rate:.2f}; wrote {args.out}/metrics.csv")
     return 0
