@@ -168,7 +168,7 @@ def _summary(folder: Path) -> str:
     if not rows:
         return "no episode"
     last = rows[-1]
-    return f"{last['real_episode']} real episodes, {int(last['env_steps']):,} env steps, success over the last 20 {float(last['success_rate_20']):.2f}"
+    return f"{last['real_episode']} real episodes, {int(last['env_steps']):,} env steps, success over the last {min(20, len(rows))} {float(last['success_rate_20']):.2f}"
 
 
 def _tail(path: Path) -> str:
