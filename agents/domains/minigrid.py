@@ -163,7 +163,7 @@ class MiniGridDomain:
     def option_input(self, subgoal: Atom) -> np.ndarray:
         u = self.u.inner
         x = np.zeros(N_INPUTS, dtype=np.float32)
-        x[:_IMAGE] = u.gen_obs()["image"].reshape(-1) * _SCALE
+        x[:_IMAGE] = self.u.image.reshape(-1) * _SCALE  # MiniGrid's observation of its last step
         found = self.u.memory.objects(u).get(str(subgoal.args[0]))
         if found is not None and found[1] is not None:
             obj, pos = found

@@ -6,6 +6,7 @@ import copy
 from typing import Optional
 
 import gymnasium as gym
+import numpy as np
 
 from hilp.logic.errors import InputError
 
@@ -32,6 +33,9 @@ class LabelledMiniGrid(gym.Env):
     Beside it, a :class:`~hilp.envs.minigrid.labels.Memory` records the cells the agent has seen and
     names the objects in them, and ``place`` is the last object the agent reached (``start`` until
     then), which the domain sets; :meth:`symbolic_state` is the labelling L(s) of docs/minigrid.md.
+    ``image`` is the image of MiniGrid's last observation (what ``gen_obs()`` would give now, saved
+    and restored with the world), which the memory and the option's input read instead of computing
+    the view again.
     ``reset`` ends with the agent turned once around (four ``left`` steps, counted in MiniGrid's
     ``step_count``), since subgoals can only name what has been seen.
 
@@ -54,6 +58,7 @@ class LabelledMiniGrid(gym.Env):
         self.action_space = self.inner.action_space
         self.observation_space = self.inner.observation_space
         self.memory: Optional[Memory] = None
+        self.image: Optional[np.ndarray] = None  # the image of MiniGrid's last observation: what gen_obs() gives now
         self.place = START
         self.terminated = self.truncated = False
         self.last_reward = 0.0
@@ -64,14 +69,16 @@ class LabelledMiniGrid(gym.Env):
         self.memory = Memory(self.inner)
         for _ in range(4):  # look around once: subgoals name only what has been seen
             obs, *_ = self.inner.step(self.inner.actions.left)
-            self.memory.observe(self.inner)
+            self.memory.observe(self.inner, obs["image"])
+        self.image = obs["image"]
         self.place = START
         self.terminated = self.truncated = False
         return obs, info
 
     def step(self, action):
         obs, reward, terminated, truncated, info = self.inner.step(action)
-        self.memory.observe(self.inner)
+        self.image = obs["image"]
+        self.memory.observe(self.inner, self.image)
         self.terminated |= terminated
         self.truncated |= truncated
         self.last_reward = float(reward)
@@ -91,9 +98,10 @@ class LabelledMiniGrid(gym.Env):
     # -- the world, saved and restored -------------------------------------------------------------
     def get_state(self):
         world = {k: v for k, v in vars(self.inner).items() if k not in _NOT_WORLD}
-        return copy.deepcopy(world), self.memory.copy(), self.place, self.terminated, self.truncated
+        return copy.deepcopy(world), self.memory.copy(), self.place, self.terminated, self.truncated, self.image.copy()
 
     def set_state(self, saved) -> None:
-        world, memory, self.place, self.terminated, self.truncated = saved
+        world, memory, self.place, self.terminated, self.truncated, image = saved
         vars(self.inner).update(copy.deepcopy(world))
         self.memory = memory.copy()
+        self.image = image.copy()

@@ -20,15 +20,18 @@ cells the agent can walk (:func:`walkable`); and ``reach(P)``, the place the age
 from __future__ import annotations
 
 from collections import deque
+from functools import lru_cache
 from typing import Iterator, Optional
 
 import numpy as np
+from minigrid.core.constants import OBJECT_TO_IDX
 
 from hilp.logic.terms import atom
 
 PORTABLE = ("key", "ball", "box")  # what the agent can pick up
 TARGETS = PORTABLE + ("door", "goal")  # what a subgoal may name
 START = "start"  # the agent's place before it has reached anything
+_NAMEABLE = np.isin(np.arange(256), [OBJECT_TO_IDX[t] for t in TARGETS])  # by MiniGrid's object index: what a subgoal may name
 _STEPS = ((1, 0), (0, 1), (-1, 0), (0, -1))  # MiniGrid's directions: right, down, left, up
 
 
@@ -58,16 +61,40 @@ def _separates(cell) -> bool:
     return cell is not None and cell.type in ("wall", "door")
 
 
-def visible_cells(u) -> Iterator[tuple]:
-    """World coordinates of the cells in the agent's view that MiniGrid's visibility mask shows."""
-    _, vis = u.gen_obs_grid()
-    (ax, ay), (dx, dy), (rx, ry) = u.agent_pos, u.dir_vec, u.right_vec
-    sz = u.agent_view_size
-    tx, ty = ax + dx * (sz - 1) - rx * (sz // 2), ay + dy * (sz - 1) - ry * (sz // 2)
-    vx, vy = np.nonzero(vis)
-    xs, ys = tx + vx * rx - vy * dx, ty + vx * ry - vy * dy
+def visible_cells(u, image: Optional[np.ndarray] = None) -> Iterator[tuple]:
+    """World coordinates of the cells in the agent's view that MiniGrid's visibility mask shows.
+
+    ``image``, the image of the observation MiniGrid has just made, saves computing the view again
+    (most of a MiniGrid step's cost): MiniGrid encodes exactly the cells outside the mask as 0
+    ("unseen"), so the mask is ``image[..., 0] != 0``."""
+    if image is None:
+        _, vis = u.gen_obs_grid()
+    else:
+        vis = image[:, :, 0] != 0
+    xs, ys, _ = _view_to_world(u, vis)
+    return zip(xs.tolist(), ys.tolist())
+
+
+def _view_to_world(u, vis: np.ndarray) -> tuple:
+    """(xs, ys, keep): world coordinates of the view cells where ``vis`` holds, those inside the grid,
+    and the mask over ``vis``'s true cells (in ``np.nonzero`` order) that kept them."""
+    dx, dy = _view_offsets(u.agent_view_size)[int(u.agent_dir)]
+    ax, ay = u.agent_pos
+    xs, ys = dx[vis] + ax, dy[vis] + ay
     keep = (xs >= 0) & (xs < u.grid.width) & (ys >= 0) & (ys < u.grid.height)
-    return zip(xs[keep].tolist(), ys[keep].tolist())
+    return xs[keep], ys[keep], keep
+
+
+@lru_cache(maxsize=None)
+def _view_offsets(size: int) -> tuple:
+    """Per MiniGrid direction, the world offset from the agent of each cell of its view (x and y arrays)."""
+    vx, vy = np.meshgrid(np.arange(size), np.arange(size), indexing="ij")
+    out = []
+    for (dx, dy) in _STEPS:  # MiniGrid's dir_vec; right_vec is (-dy, dx)
+        rx, ry = -dy, dx
+        tx, ty = dx * (size - 1) - rx * (size // 2), dy * (size - 1) - ry * (size // 2)
+        out.append((tx + vx * rx - vy * dx, ty + vx * ry - vy * dy))
+    return tuple(out)
 
 
 class Memory:
@@ -77,6 +104,9 @@ class Memory:
         self.seen = np.zeros((u.grid.width, u.grid.height), dtype=bool)
         self.rooms = rooms_of(u.grid)
         self.counts: dict = {}
+        self._objects: Optional[tuple] = None  # objects(), with what it was computed at, while it holds
+        self._names = 0  # objects named so far
+        self._grown = 0  # observe() calls that saw a cell for the first time
         self.start = tuple(int(v) for v in u.agent_pos)
         self.target = self._name_target(u)
         self.observe(u)
@@ -84,6 +114,7 @@ class Memory:
     def copy(self) -> "Memory":
         m = Memory.__new__(Memory)
         m.seen, m.rooms, m.counts, m.start, m.target = self.seen.copy(), self.rooms, dict(self.counts), self.start, self.target
+        m._objects, m._names, m._grown = None, self._names, self._grown
         return m
 
     def _name_target(self, u) -> Optional[str]:
@@ -97,10 +128,20 @@ class Memory:
             found = next((o for o in u.grid.grid if o is not None and (o.type, o.color) == kind), None)
         return None if found is None else self.name(found)
 
-    def observe(self, u) -> None:
-        """Mark what the agent sees now, naming objects seen for the first time."""
-        for x, y in visible_cells(u):
-            self.seen[x, y] = True
+    def observe(self, u, image: Optional[np.ndarray] = None) -> None:
+        """Mark what the agent sees now, naming objects seen for the first time; called after every
+        step of the world. ``image``, that step's observation image, saves computing the view again
+        (:func:`visible_cells`), and its object layer says which cells can hold an object to name."""
+        if image is None:
+            image = u.gen_obs()["image"]
+        kinds = image[:, :, 0]
+        vis = kinds != 0
+        xs, ys, keep = _view_to_world(u, vis)
+        if not self.seen[xs, ys].all():
+            self.seen[xs, ys] = True
+            self._grown += 1
+        nameable = _NAMEABLE[kinds[vis][keep]]
+        for x, y in zip(xs[nameable].tolist(), ys[nameable].tolist()):
             obj = u.grid.get(x, y)
             if obj is not None and obj.type in TARGETS and getattr(obj, "hilp_name", None) is None:
                 self.name(obj)
@@ -110,12 +151,22 @@ class Memory:
     def name(self, obj) -> str:
         base = "goal" if obj.type == "goal" else f"{obj.type}_{obj.color}"
         k = self.counts[base] = self.counts.get(base, 0) + 1
+        self._names += 1
         obj.hilp_name = base if k == 1 else f"{base}_{k}"
         return obj.hilp_name
 
     def objects(self, u) -> dict:
-        """name -> (object, position or None when carried) of every named object in a seen cell."""
+        """name -> (object, position or None when carried) of every named object in a seen cell.
+
+        Kept between calls while it still holds: no object named and no cell seen since, the same
+        one carried, and each object still in its cell (a check of a few cells, where the first call
+        scans every seen cell). Do not change the dict."""
+        held = self._objects
+        if held is not None and held[0] == (self._names, self._grown) and held[1] is u.carrying and all(
+                pos is None or u.grid.get(*pos) is obj for obj, pos in held[2].values()):
+            return held[2]
         out = {}
+        self._objects = ((self._names, self._grown), u.carrying, out)
         for x, y in zip(*np.nonzero(self.seen)):
             obj = u.grid.get(int(x), int(y))
             if obj is not None and getattr(obj, "hilp_name", None) is not None:
