@@ -262,3 +262,15 @@ def test_ray_missing_says_how_to_install(reference, tmp_path, capsys, monkeypatc
     monkeypatch.setitem(sys.modules, "ray", None)  # import ray raises ImportError
     assert sweep(config, tmp_path / "out", "--ray") == 2
     assert "pip install 'hilp[ray]'" in capsys.readouterr().err
+
+
+def test_a_failing_cell_is_reported_with_its_log_and_the_others_go_on(tmp_path, capsys):
+    config = write_config(tmp_path, TINY.replace("episodes = 4", "episodes = 1\nagent = \"hdqn\"").replace('agent = ["ilp", "hdqn", "sdrl"]\n', "")
+                          + '\n[[variant]]\nname = "broken"\nfrom = "no-such-run-{seed}"\n\n[[variant]]\nname = "fine"\n')
+    out = tmp_path / "out"
+    assert sweep(config, out, "--jobs", "2") == 1
+    captured = capsys.readouterr()
+    assert "1 of 2 cells failed" in captured.out and "room-open/broken/seed-3" in captured.out
+    assert "room-open/broken/seed-3: FAILED (exit 2)" in captured.err and "no-such-run-3" in captured.err
+    assert "no checkpoint here" in (out / "room-open" / "broken" / "seed-3" / "train.log").read_text()
+    assert sweep_config.finished(out / "room-open" / "fine" / "seed-3", 1)
