@@ -10,7 +10,10 @@ DESCRIPTION = """\
 Trains an agent for N real episodes and writes into DIR: metrics.csv (one row per episode, real or
 model: cumulative environment steps, success, return, subtask success rate, ...), transitions.jsonl
 (every real transition), rules.lp (the current learned rules; ilp only), rule-changes.txt (each
-change of the rules, clause by clause; ilp only), curve.png (the learning curve) and a checkpoint
+change of the rules, clause by clause; ilp only), curve.png (the learning curve), episodes.csv and
+model_episodes.csv (real and model episodes apart, under SB3/CleanRL-style names: global_step,
+charts/episodic_return, charts/success_rate, charts/SPS, ...), config.json (every setting, resolved;
+--config FILE takes it back), TensorBoard events in DIR/tb with --tensorboard, and a checkpoint
 after every episode. --resume continues a run that was stopped. With --rules FILE, rules.lp names
 FILE and prints every clause still taken from it as FILE wrote it (its comments, lines and order).
 
@@ -27,6 +30,7 @@ examples:
   hilp train --env room --world test1 --agent ilp --rules runs/ilp/rules.lp --out runs/rules-only
   hilp train --env room --world test1 --agent ilp --from runs/ilp --out runs/transfer
   hilp train --env room --world train --agent ilp --episodes 300 --out runs/ilp --resume
+  hilp train --config runs/ilp/config.json --seed 1 --out runs/ilp-1
   hilp train --env robot_nav --layout train --agent hdqn --pretrain 120000 --robot-nav-ppo-lr 1e-3 --out runs/nav
   hilp train --env minigrid --world MiniGrid-DoorKey-8x8-v0 --agent ilp --option oracle --out runs/mg-oracle
 
