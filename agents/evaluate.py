@@ -97,7 +97,8 @@ def rebuild(run: Path, world: Optional[str]) -> Callable[[], object]:
     target = own if world is None else world
     cls = registry.domain_class(env)
     prefix = env.replace("_", "-")
-    cfg = TrainConfig(env=env, world=target, agent=agent_name, episodes=int(saved.get("episodes", 1)), seed=int(saved["seed"]))
+    cfg = TrainConfig(env=env, world=target, agent=agent_name, episodes=int(saved.get("episodes", 1)), seed=int(saved["seed"]),
+                      option=str(saved.get("option", TrainConfig.option)))
     parts = (config_from_arguments(args, AgentConfig, ""), config_from_arguments(args, ILPConfig, "ilp"),
              config_from_arguments(args, SDRLConfig, "sdrl"), config_from_arguments(args, cls.Settings, prefix))
     same = str(target) == str(own)
