@@ -1,0 +1,59 @@
+"""benchmarks/minigrid_ppo.py: the flat PPO baseline's criterion, its resumable cells, and its message without SB3."""
+
+import csv
+import importlib.util
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "minigrid_ppo.py"
+
+
+def load():
+    spec = importlib.util.spec_from_file_location("minigrid_ppo", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_criterion_is_the_first_episode_ending_a_window_of_90_percent():
+    ppo = load()
+    assert ppo.criterion([1] * 19) is None  # never fewer than 20 episodes
+    assert ppo.criterion([0, 0] + [1] * 18) == 19  # 18 of the last 20
+    assert ppo.criterion([0] * 3 + [1] * 17 + [1]) == 20
+    assert ppo.budget("MiniGrid-DoorKey-8x8-v0") == 1_000_000 and ppo.budget("MiniGrid-UnlockPickup-v0") == 500_000
+
+
+def test_without_stable_baselines3_it_says_how_to_install_the_extra(tmp_path):
+    code = (f"import sys, runpy; sys.modules['stable_baselines3'] = None; sys.argv = ['minigrid_ppo.py', '--out', {str(tmp_path)!r}]; "
+            f"runpy.run_path({str(SCRIPT)!r}, run_name='__main__')")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 2 and "pip install -e '.[bench]'" in done.stderr
+    assert not any(tmp_path.iterdir())
+
+
+def test_a_cell_checkpoints_resumes_and_is_skipped_once_done(tmp_path, monkeypatch):
+    pytest.importorskip("stable_baselines3")
+    pytest.importorskip("minigrid")
+    ppo = load()
+    monkeypatch.setattr(ppo, "PPO_SETTINGS", dict(ppo.PPO_SETTINGS, n_steps=16, n_epochs=1))  # 128 frames a rollout
+    cell = tmp_path / "cell"
+    first = ppo.run_cell(cell, "MiniGrid-Empty-5x5-v0", 0, 512, 256)
+    assert first["frames"] == 512 and first["torch_threads"] == 1 and (cell / "result.json").is_file()
+    state = json.loads((cell / "state.json").read_text())
+    assert state["frames"] == 512 and (cell / state["checkpoint"]).is_file()
+    with open(cell / "episodes.csv", newline="") as h:
+        before = list(csv.reader(h))
+    assert len(before) - 1 == first["episodes"] == state["episodes"]
+    assert ppo.run_cell(cell, "MiniGrid-Empty-5x5-v0", 0, 512, 256)["skipped"]
+    (cell / "result.json").unlink()  # as if killed after its last checkpoint
+    again = ppo.run_cell(cell, "MiniGrid-Empty-5x5-v0", 0, 1024, 256)
+    assert again["resumes"] == 1 and again["frames"] == 1024
+    with open(cell / "episodes.csv", newline="") as h:
+        after = list(csv.reader(h))
+    assert after[:len(before)] == before and len(after) > len(before)  # the logged episodes kept, new ones after
+    frames = [int(r[0]) for r in after[1:]]
+    assert frames == sorted(frames) and frames[-1] <= 1024
