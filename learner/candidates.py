@@ -57,6 +57,7 @@ def search(
     seen: Optional[set] = None,
     refine: Optional[Callable[[Clause], list]] = None,
     all_children: int = 0,
+    stats: Optional[dict] = None,
 ) -> list[Candidate]:
     """Candidates reachable from ``roots``, refined where they derive negatives.
 
@@ -68,7 +69,12 @@ def search(
     excludes some is worth weighing).
     Refinements derive a subset of what their parent derives, so each level is grounded only on
     the worlds where a clause refined at the level before derives something.
+    ``stats`` (updated when given): ``grounded``, clauses grounded; ``cut``, whether some level
+    refined fewer clauses than deserved it (the beam, not the bounds, ended the search there).
     """
+    stats = {} if stats is None else stats
+    stats.setdefault("grounded", 0)
+    stats.setdefault("cut", False)
     seen = set() if seen is None else seen
     refine = refine or refiner.refine
     frontier = [c for c in roots]
@@ -81,6 +87,7 @@ def search(
         level += 1
         safe = [c for c in frontier if c.is_safe()]
         coverage = cover(examples, safe, where)
+        stats["grounded"] += len(safe)
         labels, weights = examples.labels(), examples.weights()
         wanted = np.zeros(len(labels), dtype=bool)
         if focus is None:
@@ -119,6 +126,8 @@ def search(
             break
         picked = _diverse(parents, settings.beam, open_)
         picked += _carriers(parents, picked, parent_of, wanted, weights, settings.beam)
+        if len(picked) < len(parents):
+            stats["cut"] = True
         chosen = [cand.clause for cand in picked]
         found.extend(picked)
         if 1 < level <= all_children:

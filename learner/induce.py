@@ -18,17 +18,19 @@ from __future__ import annotations
 
 import logging
 import time
+from collections import Counter
 from dataclasses import dataclass, field, replace
 from typing import Callable, Optional, Sequence
 
 import numpy as np
 
+from hilp.logic import limits
 from hilp.logic.check import Report, score
 from hilp.logic.refinement import PRECONDITION, Refiner, head_target
 from hilp.logic.rulefile import RuleFile
 from hilp.logic.signature import Signature
 from hilp.logic.simulate import Simulator
-from hilp.logic.terms import Clause
+from hilp.logic.terms import Atom, Clause, Literal, Var, variables_of
 from hilp.logic.transitions import Transition
 
 from .candidates import SearchSettings, search
@@ -55,10 +57,10 @@ class Settings:
     holdout: float = 0.0
     search: SearchSettings = SearchSettings()
     train: TrainSettings = TrainSettings()
-    # What reads the final crisp program from the final candidates: "trained" (the slot weights
+    # What reads the crisp program from the candidates, in every round: "trained" (the slot weights
     # after training: the learner); the ablations "bottom" (every slot on ⊥), "random" (seeded
-    # random slot weights) and "greedy" (a greedy weighted cover, no weights). The search and its
-    # rounds are the trained learner's in every case (benchmarks/induce_ablation.py).
+    # random slot weights) and "greedy" (a greedy weighted cover, no weights), which then also
+    # drive the rounds' search (benchmarks/induce_ablation.py).
     choose: str = "trained"
 
 
@@ -76,6 +78,7 @@ class TaskResult:
     note: str = ""
     pruned: int = 0  # clauses of the trained program dropped because their removal costs no error
     reduced: int = 0  # body items dropped because they change nothing the clause derives
+    search: str = ""  # what ended a widened search (TaskLearner.widen), when one ran
 
 
 @dataclass
@@ -112,6 +115,7 @@ class TaskLearner:
         self.held = Examples(held) if held is not None and len(held) else None  # held-out worlds
         self._held_cover: dict[str, np.ndarray] = {}
         self.pruned = self.reduced = 0
+        self.stopped = ""
         self.tried: list[tuple] = []  # (choice key, program) of every program read so far
         self.refiner = Refiner(signature, task.target.part)
         self.roots = self.refiner.roots_for(task.target.pred, task.target.delete)
@@ -149,12 +153,20 @@ class TaskLearner:
         pick.update(list(must)[:size])
         return sorted(pick)
 
-    def grow(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None, all_children: int = 0) -> int:
+    def grow(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None, all_children: int = 0, beam: Optional[int] = None, stats: Optional[dict] = None) -> int:
         """Search from ``roots`` (focused on ``focus`` positives); returns how many clauses are new."""
         self.examples.sync()
         must = np.asarray(self.examples.world)[focus].tolist() if focus is not None and len(focus) else ()
-        found = search(self.refiner, roots, self.examples, self.sample(must), self.settings.search, focus, refine=self.refine, all_children=all_children)
+        settings = self.settings.search if beam is None else replace(self.settings.search, beam=beam)
+        found = search(self.refiner, roots, self.examples, self.sample(must), settings, focus, refine=self.refine, all_children=all_children, stats=stats)
         new = [c.clause for c in found if str(c.clause) not in self.pool]
+        for c in new:
+            self.pool[str(c)] = c
+        return len(new)
+
+    def add(self, clauses: Sequence[Clause]) -> int:
+        """Add ``clauses`` to the candidates; returns how many are new."""
+        new = [c for c in clauses if str(c) not in self.pool]
         for c in new:
             self.pool[str(c)] = c
         return len(new)
@@ -181,7 +193,7 @@ class TaskLearner:
             m[self.coverage[str(c)], j] = True
         return m, clauses
 
-    def fit(self, choose: str = "trained") -> list[Chosen]:
+    def fit(self, choose: Optional[str] = None) -> list[Chosen]:
         """Train the slot weights on every candidate and read the program from them.
 
         Each restart of the training says one crisp program (:func:`hilp.learner.model.program`);
@@ -200,7 +212,7 @@ class TaskLearner:
         rows, y, w = compress(m, labels, weights)
         cost = w * np.where(y == 1, self.settings.miss_cost, 1.0)
         options = []
-        for columns, slot_weights in self.read(rows, y, cost, clauses, choose):
+        for columns, slot_weights in self.read(rows, y, cost, clauses, choose or self.settings.choose):
             chosen, pruned = extract(rows, y, w, clauses, columns, slot_weights, self.settings.miss_cost)
             key = self.choice_key(chosen, crisp_errors(rows, y, cost, [ch.column for ch in chosen]))
             options.append((key, chosen, pruned))
@@ -283,6 +295,29 @@ class TaskLearner:
         got = dict(zip(map(str, fresh), cover(self.examples, fresh, range(len(self.task))))) if fresh else {}
         return [self.coverage[str(c)] if str(c) in self.coverage else got[str(c)] for c in clauses]
 
+    def generalisations(self, c: Clause) -> list[Clause]:
+        """One step more general: one body item dropped, or one occurrence of a repeated variable
+        in a body literal made a new variable (``cur_act(X,X)`` → ``cur_act(Z,X)``).
+
+        Search only specialises; when noise or the sample led it to a too special clause, the one
+        the data asks for may sit one step above it.
+        """
+        counts = Counter(variables_of(c))
+        out = [Clause(c.head, c.body[:i] + c.body[i + 1 :]) for i in range(len(c.body))]
+        fresh = Var("G_fresh")
+        for i, b in enumerate(c.body):
+            if isinstance(b, Literal):
+                for k, a in enumerate(b.atom.args):
+                    if isinstance(a, Var) and counts[a] > 1:
+                        atom_ = Atom(b.atom.pred, b.atom.args[:k] + (fresh,) + b.atom.args[k + 1 :])
+                        out.append(Clause(c.head, c.body[:i] + (Literal(atom_, b.positive),) + c.body[i + 1 :]))
+        seen: dict[str, Clause] = {}
+        for g in out:
+            if g.is_safe() and self._keeps_root(g) and self.refiner._within_bounds(g):
+                g = self.refiner.canonical(g)
+                seen.setdefault(str(g), g)
+        return [seen[k] for k in sorted(seen)]
+
     def _keeps_root(self, c: Clause) -> bool:
         preds = {a.pred for a in c.body_atoms()}
         root = "cur_act" if self.task.target.part == PRECONDITION else self.refiner.signature.subgoal.name
@@ -320,6 +355,7 @@ class TaskLearner:
                 new += self.grow(self.roots, focus=missed)
             if wrong:
                 new += self.grow(wrong, all_children=2)
+            new += self.add([g for ch in self.program for g in self.generalisations(ch.clause)])
             if not new:
                 break
             self.rounds += 1
@@ -329,18 +365,55 @@ class TaskLearner:
             program = self.fit()
             if [str(ch.clause) for ch in program] == before and not len(missed):
                 break
-        if self.settings.choose != "trained":  # an ablation reads the final candidates its own way
-            return self.fit(self.settings.choose)
+        self.widen(progress)
         tried = self.tried[first:]
         best = min(range(len(tried)), key=lambda i: (tried[i][0][0], -i))
         _, program, self.pruned, self.reduced = tried[best]
         self.program = list(program)
         return self.program
 
+    def widen(self, progress: Optional[Callable[[str], None]] = None) -> None:
+        """While the program misses positives of the training log, search again from the roots
+        for them with the beam doubled, until they are explained, a search that no beam cut finds
+        nothing new (``max_body``/``max_vars`` exhausted), what it finds helps no more (noise, not
+        the search, leaves them unexplained), or the budget ``search_clauses`` (the limits
+        mechanism, ``--limit``) is spent; :attr:`stopped` says which.
+
+        On noise-free data every positive has a rule within the bounds that derives it; noise
+        (successes logged as failures) does not hide positives, so it rarely calls for this.
+        """
+        budget = limits.current().search_clauses
+        spent, beam, before = 0, self.settings.search.beam, None
+        self.stopped = ""
+        while True:
+            missed, _ = self.unexplained()
+            if not len(missed):
+                self.stopped = "explained" if spent else ""
+                return
+            if before is not None and len(missed) >= before:
+                self.stopped = f"no progress: what a wider search found explains none of the {len(missed)} positive(s) missed"
+                return
+            before = len(missed)
+            if spent >= budget:
+                self.stopped = f"budget: the limit search_clauses={budget} (raise it with --limit search_clauses=N)"
+                return
+            beam *= 2
+            stats: dict = {}
+            new = self.grow(self.roots, focus=missed, beam=beam, stats=stats)
+            spent += stats["grounded"]
+            if new:
+                if progress:
+                    progress(f"{self.task.target}: beam {beam}, {new} new candidates")
+                self.fit()
+            elif not stats["cut"]:
+                b = self.refiner.settings
+                self.stopped = f"bounds: max_body={b.max_body}, max_vars={b.max_vars} exhausted with {len(missed)} positive(s) unexplained"
+                return
+
     def result(self) -> TaskResult:
         return TaskResult(
             str(self.task.target), self.task.target.part, len(self.task), len(self.examples), len(self.pool), self.epochs, self.rounds,
-            list(self.program), self.task.positive_weight(), pruned=self.pruned, reduced=self.reduced,
+            list(self.program), self.task.positive_weight(), pruned=self.pruned, reduced=self.reduced, search=self.stopped,
         )
 
 

@@ -33,6 +33,7 @@ class Limits:
     atoms: int = 100_000  # most atoms in one state of a log or a --state
     memory_mb: int = 8192  # address space of a command that grounds, in MiB (0: no limit)
     seconds: int = 900  # wall-clock time of a command that grounds (0: no limit)
+    search_clauses: int = 200_000  # most candidate clauses `hilp induce` grounds for one target's widened search
 
 
 _current = Limits()

@@ -97,6 +97,8 @@ def run(args) -> int:
                 f"  {t.target}: {len(t.clauses)} clause(s); {t.examples} examples in {t.worlds} distinct worlds, {t.candidates} candidates, "
                 f"{t.epochs} epochs, {t.rounds} refinement round(s); after training {t.pruned} clause(s) pruned, {t.reduced} body item(s) dropped"
             )
+            if t.search:
+                print(f"    widened search: {t.search}")
     print(f"candidates generated: {result.candidates}; epochs: {result.epochs}")
     h = result.held_out
     where = f"training part ({c.transitions})" if h is not None else "the log"

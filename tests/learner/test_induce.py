@@ -108,3 +108,18 @@ def test_recovers_a_precondition_that_uses_one_event_twice(hold):
     result = assert_recovers(hold, 600)
     (rule,) = result.rules.precondition
     assert sum(1 for a in rule.body_atoms() if a.pred == "holds") == 2
+
+
+def test_a_narrow_search_is_widened_until_the_log_is_explained_or_the_budget_is_spent(hold):
+    from hilp.learner.candidates import SearchSettings
+    from hilp.logic import limits
+
+    log = hold.generate(600, seed=0)
+    narrow = Settings(seed=0, search=SearchSettings(beam=1, keep=4), rounds=0)
+    with limits.configured(search_clauses=0):
+        spent = induce(log, hold.sig, narrow)
+    assert spent.tasks[0].search.startswith("budget: the limit search_clauses=0 (raise it with --limit search_clauses=N)")
+    assert spent.check.precondition_accuracy < 1.0
+    widened = induce(log, hold.sig, narrow)
+    assert widened.tasks[0].search == "explained"
+    assert canonical_set(widened.rules, hold.sig) == canonical_set(hold.reference, hold.sig), render(widened.rules)

@@ -1,0 +1,132 @@
+"""Ablation of `hilp induce`'s trained weights: does torch choose the program?
+
+For each domain (random room maps, robot navigation, the two-held-items shape), noise level and
+seed: one synthetic log (tests/learner/synthetic.py, whose generators the tests hold equal to the
+reference rules), learned as `hilp induce` does (20 % held out, seeded), once per way of reading
+the program from the candidates (``Settings.choose``, in every round, so it also drives the rounds'
+search):
+
+- ``trained``: the learner — each slot's argmax of the trained slot weights;
+- ``bottom``: every slot on ⊥ (the clause that derives nothing);
+- ``random``: seeded random slot weights;
+- ``greedy``: a greedy weighted cover of the candidates, no weights.
+
+Each is followed by the same pruning and reduction. With ``--same-candidates`` the log is learned
+once and the ablations read only the final program from the trained learner's final candidates. Printed per variant: *held-out accuracy* on a
+separate noise-free log of the same domain (correct predictions over preconditions and next states:
+(precondition correct + next state correct) / (transitions + successes)) and *exact* (1.0 on both,
+i.e. equivalent to the reference rules on the held-out data). Then, per domain and noise level, on
+how many seeds the trained weights beat every ablation (exact where the ablation is not, or at least
+0.01 higher held-out accuracy).
+
+    .venv/bin/python benchmarks/induce_ablation.py                       # everything (minutes)
+    .venv/bin/python benchmarks/induce_ablation.py --domains hold --noise 0.2 --seeds 0
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+VARIANTS = ("trained", "bottom", "random", "greedy")
+ABLATIONS = VARIANTS[1:]
+
+
+def _synthetic():
+    spec = importlib.util.spec_from_file_location("hilp_synthetic", ROOT / "tests" / "learner" / "synthetic.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def domains() -> dict:
+    from hilp.logic.resources import shipped
+    from hilp.logic.rulefile import load_rules
+    from hilp.logic.signature import Signature
+
+    syn = _synthetic()
+    out = {}
+    for name, sig, ref, gen in (
+        ("room", shipped("room", "signature.lp"), shipped("room", "reference.lp"), syn.room_log),
+        ("robot_nav", shipped("robot_nav", "signature.lp"), shipped("robot_nav", "reference.lp"), syn.nav_log),
+        ("hold", syn.DATA / "hold" / "signature.lp", syn.DATA / "hold" / "reference.lp", syn.hold_log),
+    ):
+        s = Signature.from_file(sig)
+        out[name] = (s, load_rules(ref, s), gen)
+    return out
+
+
+def held_out_accuracy(rules, sig, held) -> tuple[float, bool]:
+    from hilp.logic.check import score
+    from hilp.logic.simulate import Simulator
+
+    r = score(Simulator(rules, sig), held)
+    acc = (r.precondition_correct + r.next_state_correct) / (r.transitions + r.successes)
+    return acc, r.precondition_accuracy == 1.0 and r.next_state_accuracy == 1.0
+
+
+def beats(t: dict, a: dict) -> bool:
+    return (t["exact"] and not a["exact"]) or t["accuracy"] >= a["accuracy"] + 0.01
+
+
+def main(argv: list[str]) -> int:
+    from hilp.learner.induce import Settings, induce
+
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--domains", nargs="+", default=["room", "robot_nav", "hold"])
+    p.add_argument("--noise", nargs="+", type=float, default=[0.0, 0.1, 0.2, 0.3])
+    p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
+    p.add_argument("--transitions", type=int, default=1000)
+    p.add_argument("--same-candidates", action="store_true", help="ablations read the trained learner's final candidates")
+    p.add_argument("--json", type=Path, default=ROOT / "runs" / "induce_ablation.json")
+    args = p.parse_args(argv)
+    known = domains()
+    rows = []
+    print(f"{'domain':>9} {'noise':>5} {'seed':>4} {'s':>5}  " + "  ".join(f"{v:>13}" for v in VARIANTS), flush=True)
+    for name in args.domains:
+        sig, _, gen = known[name]
+        held = gen(1000, seed=10_000)
+        for noise in args.noise:
+            for seed in args.seeds:
+                log = gen(args.transitions, seed=seed, noise=noise)
+                start = time.perf_counter()
+                settings = Settings(seed=seed, holdout=0.2)
+                if args.same_candidates:
+                    result = induce(log, sig, settings, variants=ABLATIONS)
+                    learned = {v: result.rules if v == "trained" else result.variants[v].rules for v in VARIANTS}
+                else:
+                    learned = {v: induce(log, sig, replace(settings, choose=v)).rules for v in VARIANTS}
+                seconds = time.perf_counter() - start
+                row = {"domain": name, "noise": noise, "seed": seed, "seconds": round(seconds, 1)}
+                for v in VARIANTS:
+                    rules = learned[v]
+                    acc, exact = held_out_accuracy(rules, sig, held)
+                    row[v] = {"accuracy": round(acc, 4), "exact": exact}
+                rows.append(row)
+                cells = "  ".join(f"{row[v]['accuracy']:>8.4f} {'ex' if row[v]['exact'] else '--':>4}" for v in VARIANTS)
+                print(f"{name:>9} {noise:>5} {seed:>4} {seconds:>5.1f}  {cells}", flush=True)
+    print("\ntrained beats every ablation (exact where it is not, or >= 0.01 held-out accuracy), seeds:")
+    verdict = True
+    for name in args.domains:
+        for noise in args.noise:
+            group = [r for r in rows if r["domain"] == name and r["noise"] == noise]
+            wins = sum(all(beats(r["trained"], r[a]) for a in ABLATIONS) for r in group)
+            per = ", ".join(f"{a} {sum(beats(r['trained'], r[a]) for r in group)}" for a in ABLATIONS)
+            ok = wins >= (2 * len(group) + 2) // 3
+            if noise >= 0.2:
+                verdict &= ok
+            print(f"  {name:>9} noise {noise}: {wins}/{len(group)} ({per}){'' if noise < 0.2 else ('  ok' if ok else '  MISSED')}")
+    print(f"must (noise >= 0.2, >= 2 of 3 seeds): {'met' if verdict else 'not met'}")
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    args.json.write_text(json.dumps(rows, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main(sys.argv[1:]))
