@@ -1,4 +1,6 @@
-"""benchmarks/minigrid_ppo.py: the flat PPO baseline's criterion, its resumable cells, and its message without SB3."""
+"""The MiniGrid benchmark scripts: minigrid_ppo.py (the flat PPO baseline's criterion, its resumable cells,
+its message without SB3) and minigrid_frames.py (its sweep configurations are hilp sweep's, with the
+cells the issue asks for)."""
 
 import csv
 import importlib.util
@@ -9,11 +11,14 @@ from pathlib import Path
 
 import pytest
 
-SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "minigrid_ppo.py"
+from hilp.agents.sweep_config import load as load_sweep
+
+BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks"
+SCRIPT = BENCHMARKS / "minigrid_ppo.py"
 
 
-def load():
-    spec = importlib.util.spec_from_file_location("minigrid_ppo", SCRIPT)
+def load(name: str = "minigrid_ppo"):
+    spec = importlib.util.spec_from_file_location(name, BENCHMARKS / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -57,3 +62,25 @@ def test_a_cell_checkpoints_resumes_and_is_skipped_once_done(tmp_path, monkeypat
     assert after[:len(before)] == before and len(after) > len(before)  # the logged episodes kept, new ones after
     frames = [int(r[0]) for r in after[1:]]
     assert frames == sorted(frames) and frames[-1] <= 1024
+
+
+def test_the_frames_sweep_has_every_task_agent_seed_and_the_oracle_ablation(tmp_path):
+    m = load("minigrid_frames")
+    path = tmp_path / "mg.toml"
+    path.write_text(m.main_config(list(m.TASKS), ["ilp", "hdqn"], [0, 1, 2], 300, True))
+    cells = load_sweep(path, str(tmp_path / "mg")).cells
+    assert len(cells) == 5 * 4 * 3 and {c.episodes for c in cells} == {300}
+    assert {(c.world, c.name, c.seed) for c in cells} == {(w, n, s) for w in m.TASKS for n in ("ilp", "hdqn", "ilp-oracle", "hdqn-oracle") for s in (0, 1, 2)}
+    assert all(("--option" in c.argv()) == c.name.endswith("-oracle") for c in cells)
+
+
+def test_the_transfer_sweep_starts_from_the_doorkey_ilp_cell_of_the_same_seed(tmp_path):
+    m = load("minigrid_frames")
+    path = tmp_path / "mg-transfer.toml"
+    path.write_text(m.transfer_config("mg", [0, 1], 300))
+    cells = load_sweep(path, str(tmp_path / "mg-transfer"), strict=False).cells
+    assert {(c.world, c.name) for c in cells} == {(w, n) for w in m.TRANSFER for n in ("ilp+rules", "ilp+from")}
+    for c in cells:
+        flag = "--from" if c.name == "ilp+from" else "--rules"
+        ref = c.argv()[c.argv().index(flag) + 1]
+        assert "MiniGrid-DoorKey-8x8-v0" in ref and f"seed={c.seed}" in ref

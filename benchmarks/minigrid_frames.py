@@ -1,0 +1,116 @@
+"""Env frames to 90 % success on MiniGrid for ilp and hdqn, and transfer from DoorKey-8x8; resumable.
+
+    .venv/bin/python benchmarks/minigrid_frames.py [--out runs/minigrid] [--jobs N] [--episodes N]
+        [--seeds 0 1 2] [--worlds ID ...] [--agents ilp hdqn] [--oracle] [--no-transfer] [--ppo DIR]
+
+Two ``hilp sweep`` configurations written beside ``--out`` and run, then one ``hilp report``:
+
+1. ``OUT``: ``hilp train --env minigrid`` on every task of ``--worlds`` (the issue's five by
+   default) for every agent of ``--agents`` and every seed, ``--episodes`` real episodes each
+   (300 by default; a run that does not reach the criterion in them is censored, its env steps a
+   bound). ``--oracle`` adds each agent with ``--option oracle`` (the ablation: the oracle low
+   level, named ``<agent>-oracle``).
+2. ``OUT-transfer`` (unless ``--no-transfer``): ilp on KeyCorridorS3R3 and UnlockPickup started from
+   the DoorKey-8x8 ilp run of the same seed — ``ilp+rules`` (its rules only) and ``ilp+from`` (its
+   rules, option and subtask statistics; ``hilp train --from``) — beside the from-scratch cells of 1.
+
+``hilp report OUT OUT-transfer --baseline hdqn`` then gives env steps to 90 % (the first real
+episode after which the last 20 succeeded at 90 %) per task and agent, from scratch and with
+transfer in one table (``OUT/report.md``, ``report.csv``, ``curves.png``). hilp's env steps count
+every low-level step of every option trial; the four turns with which each episode starts
+(``hilp/MiniGrid-v0`` looks around once) are not in them — at most 4 frames an episode. With
+``--ppo DIR`` the flat PPO baseline's cells (``benchmarks/minigrid_ppo.py --out DIR``) are added as
+a table of their own.
+
+As with ``hilp sweep``, finished cells are skipped and killed ones resume from their checkpoints:
+the same command again completes an interrupted benchmark.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+TASKS = ("MiniGrid-DoorKey-8x8-v0", "MiniGrid-KeyCorridorS3R3-v0", "MiniGrid-UnlockPickup-v0",
+         "MiniGrid-BlockedUnlockPickup-v0", "MiniGrid-MultiRoom-N4-S5-v1")
+SOURCE = "MiniGrid-DoorKey-8x8-v0"
+TRANSFER = ("MiniGrid-KeyCorridorS3R3-v0", "MiniGrid-UnlockPickup-v0")
+
+
+def _list(values) -> str:
+    return "[" + ", ".join(json.dumps(v) for v in values) + "]"
+
+
+def main_config(worlds: list, agents: list, seeds: list, episodes: int, oracle: bool) -> str:
+    lines = ['description = "minigrid: env steps to 90 % per task and agent (benchmarks/minigrid_frames.py)"', "",
+             "[train]", 'env = "minigrid"', f"episodes = {episodes}", "", "[grid]", f"world = {_list(worlds)}", f"seed = {_list(seeds)}"]
+    for a in agents:
+        lines += ["", "[[variant]]", f'name = "{a}"', f'agent = "{a}"']
+        if oracle:
+            lines += ["", "[[variant]]", f'name = "{a}-oracle"', f'agent = "{a}"', 'option = "oracle"']
+    return "\n".join(lines) + "\n"
+
+
+def transfer_config(source_sweep: str, seeds: list, episodes: int) -> str:
+    ref = f'{{ sweep = "{source_sweep}", world = "{SOURCE}", name = "ilp" }}'
+    return "\n".join([
+        'description = "minigrid: ilp on KeyCorridorS3R3 and UnlockPickup from the DoorKey-8x8 ilp run (benchmarks/minigrid_frames.py)"', "",
+        "[train]", 'env = "minigrid"', f"episodes = {episodes}", "", "[grid]", f"world = {_list(TRANSFER)}", f"seed = {_list(seeds)}", "",
+        "[[variant]]", 'name = "ilp+rules"', 'agent = "ilp"', f"rules = {ref}", "",
+        "[[variant]]", 'name = "ilp+from"', 'agent = "ilp"', f"from = {ref}", ""])
+
+
+def ppo_table(folder: Path) -> list:
+    """Markdown rows of the PPO cells' result.json files."""
+    rows = ["| task | seed | PPO frames to 90 % | frames run | budget |", "|---|---|---|---|---|"]
+    for path in sorted(folder.glob("*/seed*/result.json")):
+        r = json.loads(path.read_text(encoding="utf-8"))
+        to90 = f"{r['frames_to_90']:,}" if r["reached"] else f"> {r['frames']:,}"
+        rows.append(f"| {r['world']} | {r['seed']} | {to90} | {r['frames']:,} | {r['budget']:,} |")
+    return rows
+
+
+def main(argv=None) -> int:
+    from hilp.cli import main as hilp
+
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--out", default="runs/minigrid", help="the sweep's folder (default runs/minigrid; the transfer sweep goes to OUT-transfer)")
+    p.add_argument("--jobs", type=int, default=1, help="runs at the same time (default 1)")
+    p.add_argument("--episodes", type=int, default=300, help="real episodes per run (default 300)")
+    p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2], help="seeds (default 0 1 2)")
+    p.add_argument("--worlds", nargs="+", default=list(TASKS), metavar="ID", help="MiniGrid tasks (default the issue's five)")
+    p.add_argument("--agents", nargs="+", default=["ilp", "hdqn"], choices=["ilp", "hdqn", "sdrl"], help="agents (default ilp hdqn)")
+    p.add_argument("--oracle", action="store_true", help="also each agent with --option oracle (the ablation)")
+    p.add_argument("--no-transfer", action="store_true", help="leave out the transfer sweep")
+    p.add_argument("--ppo", metavar="DIR", help="add the PPO cells of benchmarks/minigrid_ppo.py --out DIR")
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    sweeps = [out]
+    config = out.parent / f"{out.name}.toml"
+    config.write_text(main_config(args.worlds, args.agents, args.seeds, args.episodes, args.oracle), encoding="utf-8")
+    code = hilp(["sweep", str(config), "--out", str(out), "--jobs", str(args.jobs)])
+    if code != 0:
+        return code
+    if not args.no_transfer:
+        if SOURCE not in args.worlds or "ilp" not in args.agents:
+            print(f"benchmarks/minigrid_frames.py: transfer needs the {SOURCE} ilp cells; pass --no-transfer or include them", file=sys.stderr)
+            return 2
+        tout = out.parent / f"{out.name}-transfer"
+        tconfig = out.parent / f"{tout.name}.toml"
+        tconfig.write_text(transfer_config(out.name, args.seeds, args.episodes), encoding="utf-8")
+        code = hilp(["sweep", str(tconfig), "--out", str(tout), "--jobs", str(args.jobs)])
+        if code != 0:
+            return code
+        sweeps.append(tout)
+    baseline = ["--baseline", "hdqn"] if "hdqn" in args.agents else []
+    code = hilp(["report", *map(str, sweeps), *baseline])
+    if args.ppo:
+        print("\n".join(["", f"flat PPO ({args.ppo}, benchmarks/minigrid_ppo.py):", *ppo_table(Path(args.ppo))]))
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())
