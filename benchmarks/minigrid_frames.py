@@ -1,14 +1,15 @@
 """Env frames to 90 % success on MiniGrid for ilp and hdqn, and transfer from DoorKey-8x8; resumable.
 
-    .venv/bin/python benchmarks/minigrid_frames.py [--out runs/minigrid] [--jobs N] [--episodes N]
-        [--seeds 0 1 2] [--worlds ID ...] [--agents ilp hdqn] [--oracle] [--no-transfer] [--ppo DIR]
+    .venv/bin/python benchmarks/minigrid_frames.py [--full] [--out DIR] [--jobs N] [--episodes N]
+        [--seeds S ...] [--worlds ID ...] [--agents ilp hdqn] [--oracle] [--no-transfer] [--ppo DIR]
 
 Two ``hilp sweep`` configurations written beside ``--out`` and run, then one ``hilp report``:
 
-1. ``OUT``: ``hilp train --env minigrid`` on every task of ``--worlds`` (the issue's five by
-   default) for every agent of ``--agents`` and every seed, ``--episodes`` real episodes each
-   (300 by default; a run that does not reach the criterion in them is censored, its env steps a
-   bound). ``--oracle`` adds each agent with ``--option oracle`` (the ablation: the oracle low
+1. ``OUT``: ``hilp train --env minigrid`` on every task of ``--worlds`` for every agent of
+   ``--agents`` and every seed, ``--episodes`` real episodes each (a run that does not reach the
+   criterion in them is censored, its env steps a bound). ``--full`` is the issue's benchmark: the
+   five tasks, seeds 0 1 2, 300 episodes, in ``runs/minigrid``; without it a short measurement:
+   DoorKey-8x8, seed 0, 5 episodes, in ``runs/minigrid-short`` (flags given win either way). ``--oracle`` adds each agent with ``--option oracle`` (the ablation: the oracle low
    level, named ``<agent>-oracle``).
 2. ``OUT-transfer`` (unless ``--no-transfer``): ilp on KeyCorridorS3R3 and UnlockPickup started from
    the DoorKey-8x8 ilp run of the same seed — ``ilp+rules`` (its rules only) and ``ilp+from`` (its
@@ -76,16 +77,22 @@ def main(argv=None) -> int:
     from hilp.cli import main as hilp
 
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--out", default="runs/minigrid", help="the sweep's folder (default runs/minigrid; the transfer sweep goes to OUT-transfer)")
+    p.add_argument("--full", action="store_true", help="the issue's benchmark: five tasks, seeds 0 1 2, 300 episodes, --out runs/minigrid")
+    p.add_argument("--out", help="the sweep's folder (default runs/minigrid-short, with --full runs/minigrid; the transfer sweep goes to OUT-transfer)")
     p.add_argument("--jobs", type=int, default=1, help="runs at the same time (default 1)")
-    p.add_argument("--episodes", type=int, default=300, help="real episodes per run (default 300)")
-    p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2], help="seeds (default 0 1 2)")
-    p.add_argument("--worlds", nargs="+", default=list(TASKS), metavar="ID", help="MiniGrid tasks (default the issue's five)")
+    p.add_argument("--episodes", type=int, help="real episodes per run (default 5, with --full 300)")
+    p.add_argument("--seeds", nargs="+", type=int, help="seeds (default 0, with --full 0 1 2)")
+    p.add_argument("--worlds", nargs="+", metavar="ID", help=f"MiniGrid tasks (default {SOURCE}, with --full the issue's five)")
     p.add_argument("--agents", nargs="+", default=["ilp", "hdqn"], choices=["ilp", "hdqn", "sdrl"], help="agents (default ilp hdqn)")
     p.add_argument("--oracle", action="store_true", help="also each agent with --option oracle (the ablation)")
     p.add_argument("--no-transfer", action="store_true", help="leave out the transfer sweep")
     p.add_argument("--ppo", metavar="DIR", help="add the PPO cells of benchmarks/minigrid_ppo.py --out DIR")
     args = p.parse_args(argv)
+    full = dict(out="runs/minigrid", episodes=300, seeds=[0, 1, 2], worlds=list(TASKS))
+    short = dict(out="runs/minigrid-short", episodes=5, seeds=[0], worlds=[SOURCE])
+    for key, value in (full if args.full else short).items():
+        if getattr(args, key) is None:
+            setattr(args, key, value)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     sweeps = [out]

@@ -20,8 +20,9 @@ is a short measurement (``--frames``, 20,000 by default) that reports frames/s.
 Each (world, seed) cell is a folder ``DIR/<world>/seed<k>``: ``episodes.csv`` (frames at the
 episode's end, success, length, return), ``checkpoint-<frames>.zip`` with ``state.json`` naming it
 (every ``--checkpoint-every`` frames, at a rollout's start; the zip first, the JSON last, each
-atomically), and ``result.json`` when the cell is done. A cell with ``result.json`` is skipped, one
-with a checkpoint resumes from it (the episodes logged after it are dropped; the envs start new
+atomically), and ``result.json`` when the cell is done. A cell with ``result.json`` is skipped
+(unless it was censored at a smaller budget than asked now: it goes on), one with a checkpoint
+resumes from it (the episodes logged after it are dropped; the envs start new
 episodes, seeded from the seed and the resume count, so a resumed run continues rather than
 replays). Without Stable-Baselines3 the script says how to install it and exits 2.
 """
@@ -196,7 +197,10 @@ def run_cell(folder: Path, world: str, seed: int, frames: int, every: int) -> di
 
     cell = Cell(folder, world, seed, frames, every)
     if cell.result_path.is_file():
-        return json.loads(cell.result_path.read_text(encoding="utf-8")) | {"skipped": True}
+        done = json.loads(cell.result_path.read_text(encoding="utf-8"))
+        if done["reached"] or done["budget"] >= frames:
+            return done | {"skipped": True}
+        cell.result_path.unlink()  # censored at a smaller budget: go on from its last checkpoint
     folder.mkdir(parents=True, exist_ok=True)
     torch.set_num_threads(1)
     Extractor, vec_env, Logger = make_parts()

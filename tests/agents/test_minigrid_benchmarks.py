@@ -54,7 +54,7 @@ def test_a_cell_checkpoints_resumes_and_is_skipped_once_done(tmp_path, monkeypat
         before = list(csv.reader(h))
     assert len(before) - 1 == first["episodes"] == state["episodes"]
     assert ppo.run_cell(cell, "MiniGrid-Empty-5x5-v0", 0, 512, 256)["skipped"]
-    (cell / "result.json").unlink()  # as if killed after its last checkpoint
+    # a larger budget than the censored cell had: it goes on from its last checkpoint, as a killed cell does
     again = ppo.run_cell(cell, "MiniGrid-Empty-5x5-v0", 0, 1024, 256)
     assert again["resumes"] == 1 and again["frames"] == 1024
     with open(cell / "episodes.csv", newline="") as h:
