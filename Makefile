@@ -23,7 +23,14 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest
 
-bench: $(STAMP)
+BENCH_STAMP := $(VENV)/.installed-bench
+
+$(BENCH_STAMP): $(STAMP)
+	$(PIP) install --quiet -c constraints.txt -e ".[test,minigrid,ray,tensorboard,bench]"
+	touch $(BENCH_STAMP)
+
+# the benchmark-only extra (Stable-Baselines3 for the flat PPO baseline) is installed here, not by make test
+bench: $(BENCH_STAMP)
 	for f in benchmarks/*.py; do echo "== $$f"; $(BIN)/python $$f || exit 1; done
 
 clean:
