@@ -7,6 +7,7 @@ stable integer ids as they are met; a clause's coverage is the sorted array of t
 
 from __future__ import annotations
 
+import multiprocessing as mp
 from typing import Sequence
 
 import numpy as np
@@ -16,7 +17,7 @@ from hilp.logic.terms import Clause
 
 from .examples import Task
 
-CHUNK = 4000  # worlds per clingo grounding: bounds clingo's memory on long logs
+CHUNK = 2000  # worlds per clingo grounding: bounds clingo's memory on long logs
 
 
 class Examples:
@@ -66,24 +67,54 @@ class Examples:
         return np.flatnonzero(self.labels() == 1)
 
 
-def cover(examples: Examples, clauses: Sequence[Clause], worlds: Sequence[int]) -> list[np.ndarray]:
-    """Per clause, the sorted ids of the examples it derives in the given worlds of the task."""
+_JOB: tuple = ()  # (clauses, worlds) of the cover call being run by forked workers
+
+
+def _ground(chunk: np.ndarray) -> tuple[list, list[np.ndarray]]:
+    """(atoms, per clause the sorted world*len(atoms)+head keys) of one chunk of worlds."""
+    clauses, worlds = _JOB
+    g = ground_clauses(clauses, [worlds[w] for w in chunk], heads_only=True)
+    n_atoms = max(len(g.atoms), 1)
+    return g.atoms, [np.unique(cg.world * n_atoms + cg.head) for cg in g.clauses]
+
+
+def _chunks(worlds: Sequence[int]) -> list[np.ndarray]:
+    worlds = np.asarray(worlds, dtype=np.int64)
+    return [worlds[i : i + CHUNK] for i in range(0, len(worlds), CHUNK)]
+
+
+def cover(examples: Examples, clauses: Sequence[Clause], worlds: Sequence[int], workers: int = 1) -> list[np.ndarray]:
+    """Per clause, the sorted ids of the examples it derives in the given worlds of the task.
+
+    The worlds are grounded in chunks of ``CHUNK``; with ``workers`` > 1 and more than one chunk,
+    that many forked processes ground chunks at once. The parent numbers the examples chunk by
+    chunk either way, so the ids do not depend on ``workers``.
+    """
+    global _JOB
     out: list[list[np.ndarray]] = [[] for _ in clauses]
     if not clauses or len(worlds) == 0:
         return [np.zeros(0, dtype=np.int64) for _ in clauses]
     task = examples.task
-    for start in range(0, len(worlds), CHUNK):
-        chunk = np.asarray(worlds[start : start + CHUNK], dtype=np.int64)
-        g = ground_clauses(clauses, [task.worlds[w] for w in chunk], heads_only=True)
-        n_atoms = max(len(g.atoms), 1)
-        keys = [np.unique(cg.world * n_atoms + cg.head) for cg in g.clauses]
-        every = np.unique(np.concatenate(keys)) if keys else np.zeros(0, dtype=np.int64)
-        ids = np.fromiter(
-            (examples.lookup(int(chunk[k // n_atoms]), g.atoms[k % n_atoms]) for k in every.tolist()),
-            dtype=np.int64,
-            count=len(every),
-        )
-        for i, k in enumerate(keys):
-            found = ids[np.searchsorted(every, k)]
-            out[i].append(found[found >= 0])
+    chunks = _chunks(worlds)
+    parallel = workers > 1 and len(chunks) > 1 and "fork" in mp.get_all_start_methods()
+    _JOB = (list(clauses), task.worlds)
+    try:
+        if parallel:
+            with mp.get_context("fork").Pool(min(workers, len(chunks))) as pool:
+                results = pool.map(_ground, chunks)
+        else:
+            results = map(_ground, chunks)
+        for chunk, (atoms, keys) in zip(chunks, results):
+            n_atoms = max(len(atoms), 1)
+            every = np.unique(np.concatenate(keys)) if keys else np.zeros(0, dtype=np.int64)
+            ids = np.fromiter(
+                (examples.lookup(int(chunk[k // n_atoms]), atoms[k % n_atoms]) for k in every.tolist()),
+                dtype=np.int64,
+                count=len(every),
+            )
+            for i, k in enumerate(keys):
+                found = ids[np.searchsorted(every, k)]
+                out[i].append(found[found >= 0])
+    finally:
+        _JOB = ()
     return [np.unique(np.concatenate(parts)) for parts in out]

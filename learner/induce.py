@@ -55,6 +55,8 @@ class Settings:
     # Share of the log kept out of training (by episode when there are five or more), seeded; the
     # programs read from the weights are chosen by their errors on it. `hilp induce` uses 0.2.
     holdout: float = 0.0
+    # Processes that ground coverage chunks at once (forked); `hilp induce` uses every core.
+    workers: int = 1
     search: SearchSettings = SearchSettings()
     train: TrainSettings = TrainSettings()
     # What reads the crisp program from the candidates, in every round: "trained" (the slot weights
@@ -177,11 +179,11 @@ class TaskLearner:
         self.examples.sync()
         fresh = [c for k, c in self.pool.items() if k not in self.coverage]
         if fresh:
-            for c, ids in zip(fresh, cover(self.examples, fresh, range(self.covered_worlds))):
+            for c, ids in zip(fresh, cover(self.examples, fresh, range(self.covered_worlds), self.settings.workers)):
                 self.coverage[str(c)] = ids
         if n > self.covered_worlds:
             clauses = list(self.pool.values())
-            for c, ids in zip(clauses, cover(self.examples, clauses, range(self.covered_worlds, n))):
+            for c, ids in zip(clauses, cover(self.examples, clauses, range(self.covered_worlds, n), self.settings.workers)):
                 self.coverage[str(c)] = np.union1d(self.coverage.get(str(c), np.zeros(0, dtype=np.int64)), ids)
             self.covered_worlds = n
 
@@ -258,7 +260,7 @@ class TaskLearner:
         held = self.held
         assert held is not None
         fresh = [c for c in clauses if str(c) not in self._held_cover]
-        for c, ids in zip(fresh, cover(held, fresh, range(len(held.task)))):
+        for c, ids in zip(fresh, cover(held, fresh, range(len(held.task)), self.settings.workers)):
             self._held_cover[str(c)] = ids
         labels, weights = held.labels(), held.weights()
         fired = np.zeros(len(labels), dtype=bool)
@@ -292,7 +294,7 @@ class TaskLearner:
     def coverage_of(self, clauses: Sequence[Clause]) -> list[np.ndarray]:
         """Coverage on every world: known for candidates, grounded (one call) for the others."""
         fresh = [c for c in clauses if str(c) not in self.coverage]
-        got = dict(zip(map(str, fresh), cover(self.examples, fresh, range(len(self.task))))) if fresh else {}
+        got = dict(zip(map(str, fresh), cover(self.examples, fresh, range(len(self.task)), self.settings.workers))) if fresh else {}
         return [self.coverage[str(c)] if str(c) in self.coverage else got[str(c)] for c in clauses]
 
     def generalisations(self, c: Clause) -> list[Clause]:

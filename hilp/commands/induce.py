@@ -33,6 +33,7 @@ def add_arguments(p) -> None:
     p.add_argument("--seed", type=seed, default=0, help="random seed of the search sample and the weights (default 0)")
     p.add_argument("--rounds", type=at_least(1), default=None, metavar="N", help="refine-and-retrain rounds per target (default 3)")
     p.add_argument("--holdout", type=_share, default=0.2, metavar="F", help="share of the log kept out of training, by episode when it has five or more, to choose between programs and report held-out accuracy (default 0.2; 0: none)")
+    p.add_argument("--workers", type=at_least(1), default=None, metavar="N", help="processes that ground coverage at once (default: every core)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
@@ -65,7 +66,10 @@ def run(args) -> int:
     start = time.perf_counter()
     sig = Signature.from_file(signature)
     transitions = read_log(args.log, sig)
-    settings = Settings(seed=args.seed, holdout=args.holdout)
+    import os
+
+    workers = args.workers or os.cpu_count() or 1
+    settings = Settings(seed=args.seed, holdout=args.holdout, workers=workers)
     if args.rounds is not None:
         settings = replace(settings, rounds=args.rounds)
     bar = tqdm(total=1 + 2 * len(sig.events), desc="targets", unit="target", file=sys.stderr, disable=True if args.quiet else None, leave=False)

@@ -123,3 +123,20 @@ def test_a_narrow_search_is_widened_until_the_log_is_explained_or_the_budget_is_
     widened = induce(log, hold.sig, narrow)
     assert widened.tasks[0].search == "explained"
     assert canonical_set(widened.rules, hold.sig) == canonical_set(hold.reference, hold.sig), render(widened.rules)
+
+
+def test_coverage_grounded_by_two_workers_is_the_serial_coverage(room):
+    from hilp.learner import coverage
+    from hilp.learner.coverage import Examples, cover
+    from hilp.learner.examples import build_tasks
+
+    task = build_tasks(room.generate(900, seed=8), room.sig)[0]
+    clauses = [Refiner(room.sig, PRECONDITION).canonical(c) for c in room.reference.precondition]
+    serial, parallel = Examples(task), Examples(task)
+    old, coverage.CHUNK = coverage.CHUNK, 100  # several chunks on a small log
+    try:
+        one = cover(serial, clauses, range(len(task)))
+        two = cover(parallel, clauses, range(len(task)), workers=2)
+    finally:
+        coverage.CHUNK = old
+    assert [a.tolist() for a in one] == [b.tolist() for b in two] and serial.label == parallel.label
