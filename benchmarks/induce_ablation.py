@@ -35,7 +35,6 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 VARIANTS = ("trained", "bottom", "random", "greedy")
-ABLATIONS = VARIANTS[1:]
 
 
 def _synthetic():
@@ -83,12 +82,15 @@ def main(argv: list[str]) -> int:
     p.add_argument("--noise", nargs="+", type=float, default=[0.0, 0.1, 0.2, 0.3])
     p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
     p.add_argument("--transitions", type=int, default=1000)
+    p.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=VARIANTS, help="which ways to read the program (default all; trained alone gives a noise sweep)")
     p.add_argument("--same-candidates", action="store_true", help="ablations read the trained learner's final candidates")
     p.add_argument("--json", type=Path, default=ROOT / "runs" / "induce_ablation.json")
     args = p.parse_args(argv)
+    variants = [v for v in VARIANTS if v in args.variants]
+    ablations = [v for v in variants if v != "trained"]
     known = domains()
     rows = []
-    print(f"{'domain':>9} {'noise':>5} {'seed':>4} {'s':>5}  " + "  ".join(f"{v:>13}" for v in VARIANTS), flush=True)
+    print(f"{'domain':>9} {'noise':>5} {'seed':>4} {'s':>5}  " + "  ".join(f"{v:>13}" for v in variants), flush=True)
     for name in args.domains:
         sig, _, gen = known[name]
         held = gen(1000, seed=10_000)
@@ -98,26 +100,30 @@ def main(argv: list[str]) -> int:
                 start = time.perf_counter()
                 settings = Settings(seed=seed, holdout=0.2)
                 if args.same_candidates:
-                    result = induce(log, sig, settings, variants=ABLATIONS)
-                    learned = {v: result.rules if v == "trained" else result.variants[v].rules for v in VARIANTS}
+                    result = induce(log, sig, settings, variants=ablations)
+                    learned = {v: result.rules if v == "trained" else result.variants[v].rules for v in variants}
                 else:
-                    learned = {v: induce(log, sig, replace(settings, choose=v)).rules for v in VARIANTS}
+                    learned = {v: induce(log, sig, replace(settings, choose=v)).rules for v in variants}
                 seconds = time.perf_counter() - start
                 row = {"domain": name, "noise": noise, "seed": seed, "seconds": round(seconds, 1)}
-                for v in VARIANTS:
+                for v in variants:
                     rules = learned[v]
                     acc, exact = held_out_accuracy(rules, sig, held)
                     row[v] = {"accuracy": round(acc, 4), "exact": exact}
                 rows.append(row)
-                cells = "  ".join(f"{row[v]['accuracy']:>8.4f} {'ex' if row[v]['exact'] else '--':>4}" for v in VARIANTS)
+                cells = "  ".join(f"{row[v]['accuracy']:>8.4f} {'ex' if row[v]['exact'] else '--':>4}" for v in variants)
                 print(f"{name:>9} {noise:>5} {seed:>4} {seconds:>5.1f}  {cells}", flush=True)
+    if "trained" not in variants or not ablations:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(rows, indent=1) + "\n")
+        return 0
     print("\ntrained beats every ablation (exact where it is not, or >= 0.01 held-out accuracy), seeds:")
     verdict = True
     for name in args.domains:
         for noise in args.noise:
             group = [r for r in rows if r["domain"] == name and r["noise"] == noise]
-            wins = sum(all(beats(r["trained"], r[a]) for a in ABLATIONS) for r in group)
-            per = ", ".join(f"{a} {sum(beats(r['trained'], r[a]) for r in group)}" for a in ABLATIONS)
+            wins = sum(all(beats(r["trained"], r[a]) for a in ablations) for r in group)
+            per = ", ".join(f"{a} {sum(beats(r['trained'], r[a]) for r in group)}" for a in ablations)
             ok = wins >= (2 * len(group) + 2) // 3
             if noise >= 0.2:
                 verdict &= ok
