@@ -6,7 +6,8 @@
 
 The pieces, each usable on its own: :mod:`.examples` (tasks per target), :mod:`.candidates`
 (refinement search), :mod:`.coverage` (clingo grounding to example ids), :mod:`.model` (the torch
-weights), :mod:`.extract` (the crisp program).
+weights and the program they say), :mod:`.extract` (pruning, the crisp program's comments),
+:mod:`.target` (one target's learner).
 """
 
 from .incremental import Model

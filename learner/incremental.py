@@ -24,7 +24,8 @@ from hilp.logic.signature import Signature
 from hilp.logic.simulate import Simulator
 
 from .examples import Target, TaskBuilder
-from .induce import Settings, TaskLearner, TaskResult, rule_file
+from .induce import rule_file
+from .target import Settings, TaskLearner, TaskResult
 
 
 class Model:

@@ -1,87 +1,35 @@
 """The whole learner: transitions → tasks → candidates → weights → program → check → rule file.
 
-Per target (:class:`TaskLearner`): candidates by data-driven refinement on a sample of the worlds,
-coverage of every candidate on all worlds (one clingo grounding per chunk), slot weights by torch,
-the crisp program read from them (each slot's argmax; of the restarts, the program with the fewest
-held-out errors), then only pruned (clauses whose removal costs no error) and reduced (body items
-that change nothing), each change counted; then, for a bounded number of rounds, the examples the program gets
-wrong send the search back — from the most general clause for positives it misses, from the
-program's own clauses for negatives it derives — and the weights are trained again on the grown
-candidate set. Rounds end when the program stops changing, nothing new is found, or the bound is
-reached, so noisy data ends in the best program found, not in a loop.
-
-The rule file is then checked symbolically with clingo on the distinct transitions of the log
-(:mod:`hilp.logic.check`), and the report is part of the result.
+:func:`induce` splits off a seeded held-out share of the log (:func:`split`), builds one task per
+target (:mod:`.examples`), learns each with its :class:`~hilp.learner.target.TaskLearner` (the
+program read from the trained slot weights, chosen among restarts and rounds by held-out errors,
+then only pruned and reduced), writes the rule file, and checks it symbolically with clingo on the
+training and held-out parts (:mod:`hilp.logic.check`); the reports are part of the result.
 """
 
 from __future__ import annotations
 
 import logging
 import time
-from collections import Counter
-from dataclasses import dataclass, field, replace
-from typing import Callable, Optional, Sequence
+from dataclasses import dataclass, field
+from typing import Optional, Sequence
 
 import numpy as np
 
-from hilp.logic import limits
 from hilp.logic.check import Report, score
-from hilp.logic.refinement import PRECONDITION, Refiner, head_target
+from hilp.logic.refinement import PRECONDITION
 from hilp.logic.rulefile import RuleFile
 from hilp.logic.signature import Signature
 from hilp.logic.simulate import Simulator
-from hilp.logic.terms import Atom, Clause, Literal, Var, variables_of
 from hilp.logic.transitions import Transition
 
-from .candidates import SearchSettings, search
-from .coverage import Examples, cover
 from .examples import Task, build_tasks
-from .extract import Chosen, commented, crisp_errors, distinct_columns, extract, greedy, simplicity
-from .model import TrainSettings, compress, fit, program
+from .extract import commented
+from .target import Settings, TaskLearner, TaskResult
+
+__all__ = ["Result", "Settings", "TaskLearner", "TaskResult", "induce", "learn_tasks", "rule_file", "split"]
 
 log = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class Settings:
-    seed: int = 0
-    rounds: int = 3  # refine-and-retrain rounds after the first fit
-    sample: int = 250  # worlds per task that the search grounds candidates on
-    max_slots: int = 12  # clause slots per target to start with (doubled, up to 4×, while all are used)
-    # A missed positive costs this many wrongly derived negatives, in training and in the crisp
-    # program: the noise hilp expects (`hilp record --noise`) turns successes into failures, never
-    # the reverse, so a logged success is certain and a logged failure may be noise.
-    miss_cost: float = 3.0
-    # Share of the log kept out of training (by episode when there are five or more), seeded; the
-    # programs read from the weights are chosen by their errors on it. `hilp induce` uses 0.2.
-    holdout: float = 0.0
-    # Processes that ground coverage chunks at once (forked); `hilp induce` uses every core.
-    workers: int = 1
-    search: SearchSettings = SearchSettings()
-    train: TrainSettings = TrainSettings()
-    # What reads the crisp program from the candidates, in every round: "trained" (the slot weights
-    # after training: the learner); the ablations "bottom" (every slot on ⊥), "random" (seeded
-    # random slot weights) and "greedy" (a greedy weighted cover, no weights), which then also
-    # drive the rounds' search (benchmarks/induce_ablation.py).
-    choose: str = "trained"
-
-
-@dataclass
-class TaskResult:
-    target: str
-    part: str
-    worlds: int
-    examples: int
-    candidates: int
-    epochs: int
-    rounds: int
-    clauses: list = field(default_factory=list)  # of Chosen
-    positives: float = 0.0
-    note: str = ""
-    pruned: int = 0  # clauses of the trained program dropped because their removal costs no error
-    reduced: int = 0  # body items dropped because they change nothing the clause derives
-    search: str = ""  # what ended a widened search (TaskLearner.widen), when one ran
-
 
 @dataclass
 class Result:
@@ -105,318 +53,6 @@ class Result:
     @property
     def examples(self) -> int:
         return sum(t.examples for t in self.tasks)
-
-
-class TaskLearner:
-    """The learner of one target, holding its candidates and their coverage between calls."""
-
-    def __init__(self, task: Task, signature: Signature, settings: Settings, held: Optional[Task] = None):
-        self.task = task
-        self.settings = settings
-        self.examples = Examples(task)
-        self.held = Examples(held) if held is not None and len(held) else None  # held-out worlds
-        self._held_cover: dict[str, np.ndarray] = {}
-        self.pruned = self.reduced = 0
-        self.stopped = ""
-        self.tried: list[tuple] = []  # (choice key, program) of every program read so far
-        self.refiner = Refiner(signature, task.target.part)
-        self.roots = self.refiner.roots_for(task.target.pred, task.target.delete)
-        self.pool: dict[str, Clause] = {}
-        self.coverage: dict[str, np.ndarray] = {}
-        self.covered_worlds = 0  # coverage is known on worlds [0, covered_worlds)
-        self.program: list[Chosen] = []
-        self.epochs = 0
-        self.rounds = 0
-        self.rng = np.random.default_rng(settings.seed)
-        self._refined: dict[str, list] = {}
-        self.searched = 0  # worlds the last search from the roots saw
-
-    def refine(self, c: Clause) -> list:
-        """One refinement step, memoised: rounds refine the same clauses again."""
-        key = str(c)
-        out = self._refined.get(key)
-        if out is None:
-            out = self._refined[key] = self.refiner.refine(c)
-        return out
-
-    # -- candidates ------------------------------------------------------------------------------
-    def sample(self, must: Sequence[int] = ()) -> list[int]:
-        """Worlds for a search: those with positives first (they are scarce), then others, at
-        least half of the sample each where there are enough; plus the ``must`` worlds."""
-        n, size = len(self.task), self.settings.sample
-        if n <= size:
-            return list(range(n))
-        has = np.asarray([bool(p) for p in self.task.positives])
-        pos, neg = np.flatnonzero(has), np.flatnonzero(~has)
-        n_pos = min(len(pos), size - min(len(neg), size // 2))
-        n_neg = min(len(neg), size - n_pos)
-        pick = set(self.rng.choice(pos, size=n_pos, replace=False).tolist()) if n_pos else set()
-        pick |= set(self.rng.choice(neg, size=n_neg, replace=False).tolist()) if n_neg else set()
-        pick.update(list(must)[:size])
-        return sorted(pick)
-
-    def grow(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None, all_children: int = 0, beam: Optional[int] = None, stats: Optional[dict] = None) -> int:
-        """Search from ``roots`` (focused on ``focus`` positives); returns how many clauses are new."""
-        self.examples.sync()
-        must = np.asarray(self.examples.world)[focus].tolist() if focus is not None and len(focus) else ()
-        settings = self.settings.search if beam is None else replace(self.settings.search, beam=beam)
-        found = search(self.refiner, roots, self.examples, self.sample(must), settings, focus, refine=self.refine, all_children=all_children, stats=stats)
-        new = [c.clause for c in found if str(c.clause) not in self.pool]
-        for c in new:
-            self.pool[str(c)] = c
-        return len(new)
-
-    def add(self, clauses: Sequence[Clause]) -> int:
-        """Add ``clauses`` to the candidates; returns how many are new."""
-        new = [c for c in clauses if str(c) not in self.pool]
-        for c in new:
-            self.pool[str(c)] = c
-        return len(new)
-
-    def update_coverage(self) -> None:
-        """Coverage of every candidate on every world (new candidates everywhere, all on new worlds)."""
-        n = len(self.task)
-        self.examples.sync()
-        fresh = [c for k, c in self.pool.items() if k not in self.coverage]
-        if fresh:
-            for c, ids in zip(fresh, cover(self.examples, fresh, range(self.covered_worlds), self.settings.workers)):
-                self.coverage[str(c)] = ids
-        if n > self.covered_worlds:
-            clauses = list(self.pool.values())
-            for c, ids in zip(clauses, cover(self.examples, clauses, range(self.covered_worlds, n), self.settings.workers)):
-                self.coverage[str(c)] = np.union1d(self.coverage.get(str(c), np.zeros(0, dtype=np.int64)), ids)
-            self.covered_worlds = n
-
-    # -- weights and program ---------------------------------------------------------------------
-    def matrix(self) -> tuple[np.ndarray, list[Clause]]:
-        clauses = [self.pool[k] for k in sorted(self.pool)]
-        m = np.zeros((len(self.examples), len(clauses)), dtype=bool)
-        for j, c in enumerate(clauses):
-            m[self.coverage[str(c)], j] = True
-        return m, clauses
-
-    def fit(self, choose: Optional[str] = None) -> list[Chosen]:
-        """Train the slot weights on every candidate and read the program from them.
-
-        Each restart of the training says one crisp program (:func:`hilp.learner.model.program`);
-        after clauses whose removal costs no error are pruned, the one with the fewest errors on
-        the held-out worlds (then on the training worlds, then the fewest clauses) is the program,
-        its clauses reduced (:meth:`reduce`).
-        """
-        self.update_coverage()
-        full, clauses = self.matrix()
-        labels, weights = self.examples.labels(), self.examples.weights()
-        keep = distinct_columns(full, clauses)
-        m, clauses = full[:, keep], [clauses[j] for j in keep]
-        if not clauses:
-            self.program = []
-            return self.program
-        rows, y, w = compress(m, labels, weights)
-        cost = w * np.where(y == 1, self.settings.miss_cost, 1.0)
-        options = []
-        for columns, slot_weights in self.read(rows, y, cost, clauses, choose or self.settings.choose):
-            chosen, pruned = extract(rows, y, w, clauses, columns, slot_weights, self.settings.miss_cost)
-            key = self.choice_key(chosen, crisp_errors(rows, y, cost, [ch.column for ch in chosen]))
-            options.append((key, chosen, pruned))
-        key, chosen, pruned = min(options, key=lambda o: o[0])
-        reduced = [self.reduce(ch) for ch in chosen]
-        self.program = [r for r, _ in reduced]
-        self.pruned, self.reduced = pruned, sum(n for _, n in reduced)
-        self.tried.append((key, list(self.program), self.pruned, self.reduced))
-        return self.program
-
-    def read(self, rows: np.ndarray, y: np.ndarray, cost: np.ndarray, clauses: list[Clause], choose: str) -> list[tuple]:
-        """(columns, slot weights or None) of each program to consider, by ``choose``."""
-        n = len(clauses)
-        slots = min(self.settings.max_slots, n)
-        if choose == "trained":
-            matrix = rows.astype(np.float32)
-            while True:
-                fits = fit(matrix, y, cost, slots, self.settings.seed, self.settings.train)
-                self.epochs += fits[0].epochs  # the restarts train side by side
-                if len(program(fits[0].weights)) < slots or slots >= min(n, 4 * self.settings.max_slots):
-                    return [(program(f.weights), f.weights) for f in fits]
-                slots = min(2 * slots, n, 4 * self.settings.max_slots)  # every slot holds a clause: room for more
-        if choose == "bottom":
-            weights = np.zeros((slots, n + 1))
-            weights[:, -1] = 1.0
-            return [(program(weights), weights)]
-        if choose == "random":
-            logits = self.rng.normal(size=(slots, n + 1))
-            weights = np.exp(logits) / np.exp(logits).sum(axis=1, keepdims=True)
-            return [(program(weights), weights)]
-        if choose == "greedy":
-            order = sorted(range(n), key=lambda k: simplicity(clauses[k]))
-            return [(greedy(rows, y, cost, [], order), None)]
-        raise ValueError(f"Settings.choose must be trained, bottom, random or greedy, got {choose!r}")
-
-    def choice_key(self, chosen: list[Chosen], train_cost: float) -> tuple:
-        """Order of preference between programs: held-out errors, training errors, clauses."""
-        held = self.held_cost([ch.clause for ch in chosen]) if self.held is not None else 0.0
-        return (round(held, 9), round(train_cost, 9), len(chosen), sorted(simplicity(ch.clause) for ch in chosen))
-
-    def held_cost(self, clauses: Sequence[Clause]) -> float:
-        """Weighted errors of ``clauses`` on the held-out worlds (a miss costs ``miss_cost``)."""
-        held = self.held
-        assert held is not None
-        fresh = [c for c in clauses if str(c) not in self._held_cover]
-        for c, ids in zip(fresh, cover(held, fresh, range(len(held.task)), self.settings.workers)):
-            self._held_cover[str(c)] = ids
-        labels, weights = held.labels(), held.weights()
-        fired = np.zeros(len(labels), dtype=bool)
-        for c in clauses:
-            fired[self._held_cover[str(c)]] = True
-        missed = float(weights[(labels == 1) & ~fired].sum())
-        return self.settings.miss_cost * missed + float(weights[(labels == 0) & fired].sum())
-
-    def reduce(self, ch: Chosen) -> tuple[Chosen, int]:
-        """The clause with every body item dropped that changes nothing it derives on the data.
-
-        Search may reach a right clause only through a longer one (``p(X,Y,C), p(Y,X,C)``
-        where the data always holds both); dropping what is redundant gives the clause a person
-        would write. The root literals (``cur_act``, the subgoal, the deleted atom) stay.
-        """
-        clause, ids = ch.clause, self.coverage[str(ch.clause)]
-        changed, dropped = True, 0
-        while changed:
-            changed = False
-            shorter = [self.refiner.canonical(Clause(clause.head, clause.body[:i] + clause.body[i + 1 :])) for i in range(len(clause.body))]
-            shorter = [c for c in shorter if c.is_safe() and self._keeps_root(c)]
-            same = [(c, got) for c, got in zip(shorter, self.coverage_of(shorter)) if np.array_equal(got, ids)]
-            if same:
-                clause, got = min(same, key=lambda e: simplicity(e[0]))
-                self.pool.setdefault(str(clause), clause)
-                self.coverage[str(clause)] = got
-                changed = True
-                dropped += 1
-        return replace(ch, clause=clause), dropped
-
-    def coverage_of(self, clauses: Sequence[Clause]) -> list[np.ndarray]:
-        """Coverage on every world: known for candidates, grounded (one call) for the others."""
-        fresh = [c for c in clauses if str(c) not in self.coverage]
-        got = dict(zip(map(str, fresh), cover(self.examples, fresh, range(len(self.task)), self.settings.workers))) if fresh else {}
-        return [self.coverage[str(c)] if str(c) in self.coverage else got[str(c)] for c in clauses]
-
-    def generalisations(self, c: Clause) -> list[Clause]:
-        """One step more general: one body item dropped, or one occurrence of a repeated variable
-        in a body literal made a new variable (``cur_act(X,X)`` → ``cur_act(Z,X)``).
-
-        Search only specialises; when noise or the sample led it to a too special clause, the one
-        the data asks for may sit one step above it.
-        """
-        counts = Counter(variables_of(c))
-        out = [Clause(c.head, c.body[:i] + c.body[i + 1 :]) for i in range(len(c.body))]
-        fresh = Var("G_fresh")
-        for i, b in enumerate(c.body):
-            if isinstance(b, Literal):
-                for k, a in enumerate(b.atom.args):
-                    if isinstance(a, Var) and counts[a] > 1:
-                        atom_ = Atom(b.atom.pred, b.atom.args[:k] + (fresh,) + b.atom.args[k + 1 :])
-                        out.append(Clause(c.head, c.body[:i] + (Literal(atom_, b.positive),) + c.body[i + 1 :]))
-        seen: dict[str, Clause] = {}
-        for g in out:
-            if g.is_safe() and self._keeps_root(g) and self.refiner._within_bounds(g):
-                g = self.refiner.canonical(g)
-                seen.setdefault(str(g), g)
-        return [seen[k] for k in sorted(seen)]
-
-    def _keeps_root(self, c: Clause) -> bool:
-        preds = {a.pred for a in c.body_atoms()}
-        root = "cur_act" if self.task.target.part == PRECONDITION else self.refiner.signature.subgoal.name
-        if root not in preds:
-            return False
-        return not self.task.target.delete or head_target(c) in set(c.body_atoms())
-
-    def unexplained(self) -> tuple[np.ndarray, list[Clause]]:
-        """(ids of positives the program misses, the program's clauses that derive negatives)."""
-        labels = self.examples.labels()
-        fired = np.zeros(len(labels), dtype=bool)
-        wrong = []
-        for ch in self.program:
-            ids = self.coverage[str(ch.clause)]
-            fired[ids] = True
-            if (labels[ids] == 0).any():
-                wrong.append(ch.clause)
-        return np.flatnonzero((labels == 1) & ~fired), wrong
-
-    def learn(self, progress: Optional[Callable[[str], None]] = None) -> list[Chosen]:
-        """First search and fit, then bounded rounds of refinement on what stays unexplained.
-
-        Of the programs the rounds read, the one with the fewest held-out errors is kept (the
-        latest among equals: it was trained on the most candidates).
-        """
-        first = len(self.tried)
-        if len(self.task) > self.searched:  # new worlds since the last search from the roots
-            self.grow(self.roots)
-            self.searched = len(self.task)
-        program = self.fit()
-        for r in range(self.settings.rounds):
-            missed, wrong = self.unexplained()
-            new = 0
-            if len(missed):
-                new += self.grow(self.roots, focus=missed)
-            if wrong:
-                new += self.grow(wrong, all_children=2)
-            new += self.add([g for ch in self.program for g in self.generalisations(ch.clause)])
-            if not new:
-                break
-            self.rounds += 1
-            if progress:
-                progress(f"{self.task.target}: round {r + 1}, {new} new candidates")
-            before = [str(ch.clause) for ch in program]
-            program = self.fit()
-            if [str(ch.clause) for ch in program] == before and not len(missed):
-                break
-        self.widen(progress)
-        tried = self.tried[first:]
-        best = min(range(len(tried)), key=lambda i: (tried[i][0][0], -i))
-        _, program, self.pruned, self.reduced = tried[best]
-        self.program = list(program)
-        return self.program
-
-    def widen(self, progress: Optional[Callable[[str], None]] = None) -> None:
-        """While the program misses positives of the training log, search again from the roots
-        for them with the beam doubled, until they are explained, a search that no beam cut finds
-        nothing new (``max_body``/``max_vars`` exhausted), what it finds helps no more (noise, not
-        the search, leaves them unexplained), or the budget ``search_clauses`` (the limits
-        mechanism, ``--limit``) is spent; :attr:`stopped` says which.
-
-        On noise-free data every positive has a rule within the bounds that derives it; noise
-        (successes logged as failures) does not hide positives, so it rarely calls for this.
-        """
-        budget = limits.current().search_clauses
-        spent, beam, before = 0, self.settings.search.beam, None
-        self.stopped = ""
-        while True:
-            missed, _ = self.unexplained()
-            if not len(missed):
-                self.stopped = "explained" if spent else ""
-                return
-            if before is not None and len(missed) >= before:
-                self.stopped = f"no progress: what a wider search found explains none of the {len(missed)} positive(s) missed"
-                return
-            before = len(missed)
-            if spent >= budget:
-                self.stopped = f"budget: the limit search_clauses={budget} (raise it with --limit search_clauses=N)"
-                return
-            beam *= 2
-            stats: dict = {}
-            new = self.grow(self.roots, focus=missed, beam=beam, stats=stats)
-            spent += stats["grounded"]
-            if new:
-                if progress:
-                    progress(f"{self.task.target}: beam {beam}, {new} new candidates")
-                self.fit()
-            elif not stats["cut"]:
-                b = self.refiner.settings
-                self.stopped = f"bounds: max_body={b.max_body}, max_vars={b.max_vars} exhausted with {len(missed)} positive(s) unexplained"
-                return
-
-    def result(self) -> TaskResult:
-        return TaskResult(
-            str(self.task.target), self.task.target.part, len(self.task), len(self.examples), len(self.pool), self.epochs, self.rounds,
-            list(self.program), self.task.positive_weight(), pruned=self.pruned, reduced=self.reduced, search=self.stopped,
-        )
 
 
 def learn_tasks(tasks: Sequence[Task], signature: Signature, settings: Settings = Settings(), progress=None, held: Sequence[Task] = (), variants: Sequence[str] = ()) -> list[TaskResult]:
