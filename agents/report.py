@@ -157,7 +157,8 @@ def summarise(runs: list, c: Criterion, baselines: tuple = ()) -> list:
     for r in runs:
         groups.setdefault((r.world, r.group), []).append(r)
     rows = []
-    for (world, group), rs in groups.items():
+    order = list(dict.fromkeys(g for _, g in groups))  # groups in the order the sweeps list them, per world
+    for (world, group), rs in sorted(groups.items(), key=lambda kv: (kv[0][0], order.index(kv[0][1]))):
         rs.sort(key=lambda r: r.seed)
         reached, censored = [], []
         for r in rs:
