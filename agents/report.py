@@ -92,8 +92,8 @@ class RunResult:
 
 
 def load_runs(dirs: list) -> tuple:
-    """(runs, missing): every cell of the sweeps in ``dirs`` that has logged a real episode, and the
-    cell folders that have not — the cells of ``sweep.json`` and of every ``cell.json`` below DIR."""
+    """(runs, missing): every cell of the sweeps in ``dirs`` that has logged a real episode, and
+    (folder, world, group) of those that have not — the cells of ``sweep.json`` and of every ``cell.json`` below DIR."""
     from .train import read_metrics
 
     runs, missing = [], []
@@ -122,7 +122,7 @@ def load_runs(dirs: list) -> tuple:
                 except (KeyError, ValueError, TypeError):
                     raise InputError(str(metrics), "not a hilp train metrics file") from None
             if not rows:
-                missing.append(str(folder))
+                missing.append((str(folder), f"{cell['env']}:{cell['world']}", cell.get("group", cell["name"])))
                 continue
             runs.append(RunResult(str(d), cell["dir"], f"{cell['env']}:{cell['world']}", cell.get("group", cell["name"]), int(cell["seed"]),
                                   [r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows], int(cell["episodes"])))
@@ -214,7 +214,8 @@ def markdown(rows: list, c: Criterion, baselines: tuple, missing: list) -> str:
     if any(not r.complete for row in rows for r in row.runs):
         lines += ["", "Unfinished runs (still running or stopped) are included with the episodes they logged."]
     if missing:
-        lines += ["", f"{len(missing)} cells have no episode yet: " + ", ".join(missing[:6]) + (" ..." if len(missing) > 6 else "")]
+        names = [m[0] for m in missing]
+        lines += ["", f"{len(names)} cells have no episode yet: " + ", ".join(names[:6]) + (" ..." if len(names) > 6 else "")]
     return "\n".join(lines) + "\n"
 
 

@@ -50,7 +50,9 @@ def run(args) -> int:
         if not match:
             raise InputError("--world", f"no runs on {w!r}; the worlds are {', '.join(known)}")
         worlds.update(match)
-    runs = [r for r in runs if (not worlds or r.world in worlds) and (not args.agent or r.group in args.agent)]
+    wanted = lambda world, group: (not worlds or world in worlds) and (not args.agent or group in args.agent)  # noqa: E731
+    runs = [r for r in runs if wanted(r.world, r.group)]
+    missing = [m for m in missing if wanted(m[1], m[2])]
     if not runs:
         raise InputError(args.dirs[0], "no run has logged a real episode yet" + (" (among the worlds and agents asked for)" if args.world or args.agent else ""))
     rows = report.summarise(runs, c, tuple(args.baseline))
