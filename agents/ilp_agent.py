@@ -214,12 +214,16 @@ class ILPAgent(Hierarchy):
         out["tries"] = [[k, g, n] for (k, g), n in self.tries.items()]
         out["directed"] = self.directed
         out["entered"] = self.entered
+        out["event_sets"] = [sorted(str(a) for a in e) for e in self.event_sets]
         return out
 
     def load(self, tensors: dict, state: dict) -> None:
         super().load(tensors, state)
         self.model.load_json(state["model"])
         self.model_episodes_played = state["model_episodes_played"]
+        from hilp.logic.asp import parse_atom
+
+        self.event_sets = {frozenset(parse_atom(a, "<checkpoint event set>") for a in e): None for e in state.get("event_sets", [])}
         self.tries = {(k, g): n for k, g, n in state["tries"]}
         self.directed = dict(state["directed"])
         self.entered = dict(state["entered"])

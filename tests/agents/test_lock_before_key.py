@@ -120,3 +120,18 @@ def test_failures_where_the_subgoal_has_succeeded_are_not_negatives(tmp_path):
     model = RuleModel(sig, ignore=frozenset({"visited"}))
     model.add([ok] + [option_failed] * 30 + [keyless] * 3)
     assert model.training_set() == [ok] + [keyless] * 3
+
+
+def test_the_event_sets_seen_survive_a_checkpoint(tmp_path):
+    path = tmp_path / "three.txt"
+    path.write_text(THREE)
+    domain = make("room", str(path))
+    rules = load_rules(shipped("room", "reference.lp"), domain.signature)
+    agent = ILPAgent(domain, AgentConfig(trials=2, t_max=12), 0, ILPConfig(), rules)
+    red = Atom("has_key_color", (Const("red"),))
+    agent.event_sets = {frozenset(): None, frozenset({red}): None}
+    state = domain.reset(seed=0)
+    assert agent.foreseen(state, room(3))  # keyless at the red lock, the red key held before
+    copy = ILPAgent(make("room", str(path)), AgentConfig(trials=2, t_max=12), 0, ILPConfig(), rules)
+    copy.load(agent.tensors(), agent.to_json())
+    assert list(copy.event_sets) == list(agent.event_sets) and copy.foreseen(state, room(3))
