@@ -196,7 +196,7 @@ class Run:
     def _log_rule_changes(self) -> None:
         """Append to ``rule-changes.txt`` what changed in the rules since they were last written,
         clause by clause as ``hilp diff`` prints it (modulo variable names and body order)."""
-        from hilp.logic.rulefile import compare_rules
+        from hilp.logic.rulefile import clauses_text, compare_rules
 
         rules = self.agent.current_rules()
         before, self._rules_before = self._rules_before, rules
@@ -215,8 +215,8 @@ class Run:
         lines = [f"after real episode {self.agent.real_episodes} ({self.agent.env_steps} env steps): "
                  + "; ".join(f"{part} +{len(b)} -{len(a)}" for part, (a, b, _) in diff.items())]
         for part, (only_before, only_after, _) in diff.items():
-            lines += [f"- {part}: {_clause_line(c)}" for c in only_before]
-            lines += [f"+ {part}: {_clause_line(c)}" for c in only_after]
+            lines += [f"- {part}: {clauses_text([c])}" for c in only_before]
+            lines += [f"+ {part}: {clauses_text([c])}" for c in only_after]
         with self.changes_path.open("a", encoding="utf-8") as h:
             h.write("\n".join(lines) + "\n")
 
@@ -357,12 +357,6 @@ def _check_schema(value, schema, path: str, key: str) -> None:
             raise InputError(path, f"{where} must be {names}, got {value!r:.40}")
         if isinstance(value, (int, float)) and not isinstance(value, bool) and value < 0:
             raise InputError(path, f"{where} must not be negative, got {value}")
-
-
-def _clause_line(c) -> str:
-    from hilp.logic.terms import Clause
-
-    return str(Clause(c.head, c.body))
 
 
 def _trim_rule_changes(path: Path, episodes: int) -> None:

@@ -31,13 +31,10 @@ def add_arguments(p) -> None:
 
 
 def comments_above(lines: list, line: int) -> list:
-    """The ``%`` comment lines directly above 1-based ``line`` (a contiguous block), their text."""
-    out = []
-    i = line - 2
-    while i >= 0 and lines[i].lstrip().startswith("%") and not lines[i].lstrip().startswith("%*"):
-        out.append(lines[i].lstrip()[1:].strip())
-        i -= 1
-    return out[::-1]
+    """The text of the ``%`` comment lines directly above 1-based ``line`` (a contiguous block)."""
+    from hilp.logic.rulefile import comment_block_above
+
+    return [c.lstrip()[1:].strip() for c in comment_block_above(lines, line)]
 
 
 def formula(clause, fmt: str) -> str:

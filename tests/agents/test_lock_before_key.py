@@ -45,12 +45,17 @@ def room(n: int) -> Atom:
     return Atom("reach_room", (Const(n),))
 
 
-def test_a_lock_tried_before_its_key_is_taken_once_the_key_is_held(tmp_path):
+def three_room_agent(tmp_path) -> ILPAgent:
+    """The ilp agent on the map THREE, started from the reference rules."""
     path = tmp_path / "three.txt"
     path.write_text(THREE)
     domain = make("room", str(path))
-    rules = load_rules(shipped("room", "reference.lp"), domain.signature)
-    agent = ILPAgent(domain, AgentConfig(trials=2, t_max=12), 0, ILPConfig(), rules)
+    return ILPAgent(domain, AgentConfig(trials=2, t_max=12), 0, ILPConfig(), load_rules(shipped("room", "reference.lp"), domain.signature))
+
+
+def test_a_lock_tried_before_its_key_is_taken_once_the_key_is_held(tmp_path):
+    agent = three_room_agent(tmp_path)
+    domain = agent.domain
     agent.option = option = Oracle(domain.oracle())  # a low level that achieves what the world allows
     script = [room(3)] * 7 + [room(1), room(2)]  # the lock without its key, seven times; then the key
     rewards = []
@@ -123,15 +128,11 @@ def test_failures_where_the_subgoal_has_succeeded_are_not_negatives(tmp_path):
 
 
 def test_the_event_sets_seen_survive_a_checkpoint(tmp_path):
-    path = tmp_path / "three.txt"
-    path.write_text(THREE)
-    domain = make("room", str(path))
-    rules = load_rules(shipped("room", "reference.lp"), domain.signature)
-    agent = ILPAgent(domain, AgentConfig(trials=2, t_max=12), 0, ILPConfig(), rules)
+    agent = three_room_agent(tmp_path)
     red = Atom("has_key_color", (Const("red"),))
     agent.event_sets = {frozenset(): None, frozenset({red}): None}
-    state = domain.reset(seed=0)
+    state = agent.domain.reset(seed=0)
     assert agent.foreseen(state, room(3))  # keyless at the red lock, the red key held before
-    copy = ILPAgent(make("room", str(path)), AgentConfig(trials=2, t_max=12), 0, ILPConfig(), rules)
+    copy = three_room_agent(tmp_path)
     copy.load(agent.tensors(), agent.to_json())
     assert list(copy.event_sets) == list(agent.event_sets) and copy.foreseen(state, room(3))
