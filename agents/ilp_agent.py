@@ -39,12 +39,15 @@ in t(p, p') and n(p, p') and earns at most −ξ0 (:meth:`ILPAgent.expects`); th
 trained on an attempt whose failure the rules explain by the events of the state — a lock tried
 with another key than the one that opens it (:meth:`ILPAgent.foreseen`); and the rule model does
 not learn from a failure of a subgoal from a state in which it has succeeded
-(:meth:`RuleModel.training_set`).
+(:meth:`RuleModel.training_set`). The rule model learns from each real transition with every
+property seen on the map so far added to its states (:meth:`ILPAgent.with_known`), the states the
+agent asks its rules about; and a precondition clause keeps no literal whose only use is to exclude
+a few failures (``ModelConfig.tolerance``): a logged failure may be the option's.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Optional
 
 from hilp.logic.rulefile import RuleFile
@@ -90,13 +93,22 @@ class ILPAgent(Hierarchy):
 
     def episode(self, episodes: int) -> list:
         real = self.real_episode(episodes)
-        self.model.add(real.transitions)
+        self.model.add(self.with_known(real.transitions))
         self.model.update(self.real_episodes)
         out = [real]
         if self.model.n_rules:
             for _ in range(self.ilp.model_episodes):
                 out.append(self.model_episode(episodes))
         return out
+
+    def with_known(self, transitions: list) -> list:
+        """The transitions as the rule model learns them: every property seen on this map so far
+        added to both states, as :meth:`expects` and the planner add them to what they ask of the
+        rules. Learnt from the bare labelled states, the rules are judged on less than they are
+        used on: a clause that names a key's room is never refuted by a lock tried without the key
+        while that room is out of sight, yet it lets the lock through once the room is known."""
+        known = self.known
+        return [replace(t, state=t.state | known, next_state=t.next_state | known) for t in transitions]
 
     def plan_step(self, state: frozenset):
         """(subgoal, why): the next subgoal of a plan in the learned rules, or (None, "none")."""

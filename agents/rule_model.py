@@ -9,9 +9,11 @@ clauses for missed positives and from the program's own clauses for derived nega
 refinement-on-unexplained (Appendix A). Re-learning only when something is unexplained keeps the
 cost to a handful of fits per run. An unexplained success (something the rules do not know yet,
 such as the first lock opened) triggers a fit after ``min_gap`` real episodes; unexplained failures
-alone — mostly an immature option failing where the rules say the subgoal is achievable, which no
-rule can explain — only every ``refit_gap`` episodes. A failure from a state in which the same
-subgoal has succeeded is left out of what the learner sees (:meth:`RuleModel.training_set`).
+alone — often an immature option failing where the rules say the subgoal is achievable, which no
+rule can explain, but also a lock the rules wrongly let through — after a gap that starts at
+``min_gap`` and doubles, up to ``refit_gap``, each time such a fit leaves the rules as they were
+(a fit that changes them starts it again). A failure from a state in which the same subgoal has
+succeeded is left out of what the learner sees (:meth:`RuleModel.training_set`).
 
 Predictions (:meth:`RuleModel.predict`) always come from the current ``.lp`` rules through
 :class:`hilp.logic.simulate.Simulator` — never from a Python copy of the dynamics — and are cached
@@ -42,15 +44,16 @@ log = logging.getLogger(__name__)
 @dataclass(frozen=True)
 class ModelConfig:
     min_gap: int = 1  # real episodes between re-learnings when a success is unexplained
-    refit_gap: int = 25  # real episodes between re-learnings when only failures are unexplained
+    refit_gap: int = 25  # most real episodes between re-learnings when only failures are unexplained (the gap starts at min_gap and doubles while re-learning changes nothing)
     max_buffer: int = 5000  # distinct transitions kept in the model's buffer B (oldest dropped first)
+    tolerance: float = 0.05  # a precondition clause drops a literal whose only use is to exclude failures weighing at most this share of its positives (hilp.learner Settings.tolerance)
 
 
-def learn_rules(transitions: list, signature: Signature, seed: int) -> RuleFile:
+def learn_rules(transitions: list, signature: Signature, seed: int, tolerance: float = 0.0) -> RuleFile:
     """The learner's rule file for ``transitions`` (the adapter's one call into ``hilp.learner``)."""
     from hilp.learner.induce import Settings, induce
 
-    return induce(transitions, signature, Settings(seed=seed)).rules
+    return induce(transitions, signature, Settings(seed=seed, tolerance=tolerance)).rules
 
 
 class RuleModel:
@@ -69,6 +72,7 @@ class RuleModel:
         self.pending_successes = 0  # of which successes (something the rules do not know yet)
         self.fits = 0
         self.last_fit_episode = -(10**9)
+        self.failure_gap = config.min_gap  # real episodes a fit for unexplained failures alone waits now
         self._set_rules(rules if rules is not None else RuleFile())
 
     def _set_rules(self, rules: RuleFile, text: Optional[str] = None) -> None:
@@ -116,18 +120,21 @@ class RuleModel:
     def update(self, episode: int) -> bool:
         """Re-learn the rules from B if something is unexplained; True when the rules changed."""
         gap = episode - self.last_fit_episode
-        due = (self.pending_successes and gap >= self.config.min_gap) or (self.pending and gap >= self.config.refit_gap)
+        due = (self.pending_successes and gap >= self.config.min_gap) or (self.pending and gap >= self.failure_gap)
         if not due:
             return False
         transitions = self.training_set()
         if not any(t.success for t in transitions):
             return False
-        rules = learn_rules(transitions, self.signature, self.seed + self.fits)
+        rules = learn_rules(transitions, self.signature, self.seed + self.fits, self.config.tolerance)
         self.fits += 1
         self.last_fit_episode = episode
         changed = render(rules) != render(self.rules)
         if changed:
             self._set_rules(rules)
+            self.failure_gap = self.config.min_gap
+        else:
+            self.failure_gap = min(2 * max(self.failure_gap, 1), self.config.refit_gap)
         bad = self.unexplained(self.counts)
         self.pending, self.pending_successes = len(bad), 0
         log.info("rule model fit %d: %d rules, %d of %d distinct transitions unexplained", self.fits, self.n_rules, self.pending, len(self.counts))
@@ -135,16 +142,33 @@ class RuleModel:
 
     def training_set(self) -> list:
         """B as the learner sees it: each distinct transition as often as seen (at most 20 times),
-        less the failures of a subgoal from a state — the events the high level ignores aside —
-        in which the same subgoal has succeeded. The precondition is a function of the symbolic
-        state (Section 4.1), so one success shows it holds there, and a failure there is the
-        option's, not the world's: counted as a negative, an immature option's failures at a
-        lock it has opened outweigh the openings and the learner drops the lock's clause."""
-        def key(t: Transition) -> tuple:
-            return frozenset(a for a in t.state if a.pred not in self.ignore), t.subgoal
+        less the failures of a subgoal from a state in which the same subgoal has succeeded — the
+        same events (those the high level ignores aside) and every property the success's state
+        held held by the failure's too (the agent adds the properties it has seen on the map, which
+        grow from episode to episode; they do not change). The precondition is a function of the
+        symbolic state (Section 4.1), so one success shows it holds there, and a failure there is
+        the option's, not the world's: counted as a negative, an immature option's failures at a
+        lock it has opened outweigh the openings and the learner drops the lock's clause. With a
+        negated property in a rule, a failure that knows a property the success did not know may
+        be the world's; such a failure is left out all the same."""
+        achieved: dict = {}
+        for t in self.counts:
+            if t.success:
+                key, props = self._split(t)
+                achieved.setdefault(key, []).append(props)
 
-        achieved = {key(t) for t in self.counts if t.success}
-        return [t for t, n in self.counts.items() if t.success or key(t) not in achieved for _ in range(min(n, 20))]
+        def kept(t: Transition) -> bool:
+            if t.success:
+                return True
+            key, props = self._split(t)
+            return not any(seen <= props for seen in achieved.get(key, ()))
+
+        return [t for t, n in self.counts.items() if kept(t) for _ in range(min(n, 20))]
+
+    def _split(self, t: Transition) -> tuple:
+        """((the state's other atoms, the subgoal), the state's properties), the ignored events left out."""
+        props = frozenset(a for a in t.state if self.signature.role_of(a) == "property")
+        return (frozenset(a for a in t.state if a.pred not in self.ignore and a not in props), t.subgoal), props
 
     # -- model episodes --------------------------------------------------------------------------
     def predict(self, state: frozenset, subgoal) -> Prediction:
@@ -179,6 +203,7 @@ class RuleModel:
             "pending_successes": self.pending_successes,
             "fits": self.fits,
             "last_fit_episode": self.last_fit_episode,
+            "failure_gap": self.failure_gap,
         }
 
     def load_json(self, d: dict) -> None:
@@ -192,3 +217,4 @@ class RuleModel:
         self.counts = {transition_from_json(obj, self.signature, Where("<checkpoint>")): n for obj, n in d["buffer"]}
         self.pending, self.pending_successes = d["pending"], d["pending_successes"]
         self.fits, self.last_fit_episode = d["fits"], d["last_fit_episode"]
+        self.failure_gap = int(d.get("failure_gap", self.config.refit_gap))  # checkpoints before the doubling gap waited refit_gap

@@ -42,6 +42,12 @@ class Settings:
     # Share of the log kept out of training (by episode when there are five or more), seeded; the
     # programs read from the weights are chosen by their errors on it. `hilp induce` uses 0.2.
     holdout: float = 0.0
+    # Precondition clauses only: a body item is also dropped when the clause without it derives,
+    # beyond what it derived, only negatives that weigh at most this share of the positives it
+    # derives. A logged failure may be the option's, not the world's (the noise above): without
+    # this, one such failure buys a clause an extra literal that excludes it. 0 (`hilp induce`):
+    # only items that change nothing are dropped. The ilp agent's rule model uses 0.05.
+    tolerance: float = 0.0
     # Processes that ground coverage chunks at once (forked); `hilp induce` uses every core.
     workers: int = 1
     search: SearchSettings = SearchSettings()
@@ -183,8 +189,8 @@ class TaskLearner:
             options.append((key, chosen, pruned))
         key, chosen, pruned = min(options, key=lambda o: o[0])
         reduced = [self.reduce(ch) for ch in chosen]
-        self.program = [r for r, _ in reduced]
-        self.pruned, self.reduced = pruned, sum(n for _, n in reduced)
+        self.program, dropped = self.prune_reduced([r for r, _ in reduced])
+        self.pruned, self.reduced = pruned + dropped, sum(n for _, n in reduced)
         self.tried.append((key, list(self.program), self.pruned, self.reduced))
         return self.program
 
@@ -245,14 +251,52 @@ class TaskLearner:
             changed = False
             shorter = [self.refiner.canonical(Clause(clause.head, clause.body[:i] + clause.body[i + 1 :])) for i in range(len(clause.body))]
             shorter = [c for c in shorter if c.is_safe() and self._keeps_root(c)]
-            same = [(c, got) for c, got in zip(shorter, self.coverage_of(shorter)) if np.array_equal(got, ids)]
+            same = [(c, got) for c, got in zip(shorter, self.coverage_of(shorter)) if self._as_good(got, ids)]
             if same:
-                clause, got = min(same, key=lambda e: simplicity(e[0]))
+                clause, ids = min(same, key=lambda e: (len(e[1]), simplicity(e[0])))
                 self.pool.setdefault(str(clause), clause)
-                self.coverage[str(clause)] = got
+                self.coverage[str(clause)] = ids
                 changed = True
                 dropped += 1
-        return replace(ch, clause=clause), dropped
+        if not dropped:
+            return ch, 0
+        labels, weights = self.examples.labels(), self.examples.weights()
+        return replace(ch, clause=clause, positives=float(weights[ids][labels[ids] == 1].sum()), negatives=float(weights[ids][labels[ids] == 0].sum())), dropped
+
+    def _as_good(self, got: np.ndarray, ids: np.ndarray) -> bool:
+        """Whether a clause deriving ``got`` may stand for one deriving ``ids`` (a superset: it has
+        one body item less): the same examples, or, for a precondition under ``tolerance``, more
+        negatives only up to that share of the positives it derives (:class:`Settings`)."""
+        if np.array_equal(got, ids):
+            return True
+        tol = self.settings.tolerance
+        if not tol or self.task.target.part != PRECONDITION:
+            return False
+        labels, weights = self.examples.labels(), self.examples.weights()
+        extra = np.setdiff1d(got, ids, assume_unique=True)
+        added = float(weights[extra][labels[extra] == 0].sum())
+        return added <= tol * float(weights[got][labels[got] == 1].sum())
+
+    def prune_reduced(self, program: list[Chosen]) -> tuple[list[Chosen], int]:
+        """``program`` less, smallest first, every clause whose removal adds no crisp error now that
+        reducing under ``tolerance`` made others more general; and how many went."""
+        if not self.settings.tolerance or len(program) < 2:
+            return program, 0
+        labels, weights = self.examples.labels(), self.examples.weights()
+        cost = weights * np.where(labels == 1, self.settings.miss_cost, 1.0)
+
+        def errors(kept: list[Chosen]) -> float:
+            fired = np.zeros(len(labels), dtype=bool)
+            for ch in kept:
+                fired[self.coverage[str(ch.clause)]] = True
+            return float(cost[fired != (labels == 1)].sum())
+
+        kept, base = list(program), errors(program)
+        for ch in sorted(program, key=lambda ch: (ch.positives, simplicity(ch.clause))):
+            rest = [k for k in kept if k is not ch]
+            if errors(rest) <= base + 1e-9:
+                kept = rest
+        return kept, len(program) - len(kept)
 
     def coverage_of(self, clauses: Sequence[Clause]) -> list[np.ndarray]:
         """Coverage on every world: known for candidates, grounded (one call) for the others."""
