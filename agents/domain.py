@@ -113,6 +113,7 @@ class Domain(Protocol):
     signature: Signature
     settings: Any
     budget: int  # low-level steps one trial of a learned option may take (T_s)
+    doubted_trials: int  # trials of an attempt the agent doubts (Hierarchy.trials_for); 0: K, as any other
     record_budget: int  # ... and one trial of the oracle in ``hilp record``
     record_subgoals: int  # attempts per ``hilp record`` episode, at most
 

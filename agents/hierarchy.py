@@ -109,7 +109,7 @@ class Hierarchy:
             p = self.choose(state, offered, eps)
             here = current_subgoal(state, d.signature)
             expect = self.expects(state, p)
-            att = attempt(d, p, self.option, c.trials, d.budget, self.rng, learn=self.learns(state, p), epsilon=self.trial_epsilon)
+            att = attempt(d, p, self.option, self.trials_for(here, p, expect), d.budget, self.rng, learn=self.learns(state, p), epsilon=self.trial_epsilon)
             t = att.transition
             if expect is False and not t.success:  # a failure the rules foresaw: no evidence about the option
                 r = min(self.table.extrinsic(here, p), -c.reward.xi0)
@@ -140,6 +140,20 @@ class Hierarchy:
     def _report(self, steps: int) -> None:
         if self.progress is not None:
             self.progress(self.env_steps + steps)
+
+    def trials_for(self, here, subgoal, expect: Optional[bool]) -> int:
+        """K, or the domain's ``doubted_trials`` (when not 0) for an attempt the agent doubts: its
+        transition model says it will fail (``expect`` False), or the subtask (here, subgoal) is
+        unlearnable by eq. (2) — more than N attempts — and none of its recent trials succeeded.
+        The same rule for every agent (those without a model doubt only the second way); a
+        doubted subtask that succeeds again gets its K trials back."""
+        k, trials = self.domain.doubted_trials, self.config.trials
+        if not k:
+            return trials
+        s = self.table.get(here, subgoal)
+        if expect is False or (s.n > self.config.reward.max_tries and s.t == 0.0):
+            return min(k, trials)
+        return trials
 
     def trial_epsilon(self, k: int, trials: int) -> float:
         """The option's ε in trial k of K: its own schedule, rising to k/K as trials keep failing,

@@ -32,6 +32,7 @@ class NavOptionConfig:
     eta: float = 1.0  # η of eq. (1): intrinsic reward on the step that visits the target (Appendix D)
     per_subgoal: bool = False  # one policy per circle on the bare observation (the paper's o_p) instead of one goal-conditioned policy
     budget: int = 300  # T_s: steps one trial may take (the connect threshold, Appendix D)
+    doubted_trials: int = 1  # trials, instead of K, of an attempt the agent doubts: its rules say it fails, or the subtask's recent trials all failed after more than N attempts (0: K)
     stall_steps: int = 0  # a trial gives up after this many steps without getting stall_gain closer to its circle (0: never)
     stall_gain: float = 0.1  # metres a trial must gain on its best distance to the target within stall_steps
     chain: int = 4  # train_goal_option: targets driven to one after another in an episode before a reset

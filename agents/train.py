@@ -58,6 +58,7 @@ class TrainConfig:
     curve_every: int = 10  # real episodes between redraws of curve.png
     from_run: Optional[str] = None  # a finished run whose rules, options and subtask statistics this one starts from
     option: str = "learned"  # low level: learned (the domain's learned option) or oracle (an ablation: agents/oracle_option.py)
+    stop_at: float = 0.0  # stop before --episodes once the success rate over the last 20 real episodes reaches this, after 20 of them (benchmarks that need only the env steps to it; 0: play every episode)
 
 
 def make_agent(cfg: TrainConfig, agent_cfg: AgentConfig, ilp_cfg=None, rules_path: Optional[str] = None, domain_settings=None, sdrl_cfg=None):
@@ -260,11 +261,16 @@ class Run:
     def success_rate(self) -> float:
         return sum(self.recent) / len(self.recent) if self.recent else 0.0
 
+    @property
+    def reached_stop(self) -> bool:
+        """``--stop-at`` is set and the last 20 real episodes reach it."""
+        return bool(self.cfg.stop_at) and len(self.recent) >= WINDOW and self.success_rate >= self.cfg.stop_at
+
     # -- the loop --------------------------------------------------------------------------------
     def train(self, progress: Optional[Callable[["Run"], None]] = None, stop_after: Optional[int] = None) -> None:
         """Play real episodes until ``cfg.episodes`` (or ``stop_after`` more, for tests)."""
         played = 0
-        while self.agent.real_episodes < self.cfg.episodes:
+        while self.agent.real_episodes < self.cfg.episodes and not self.reached_stop:
             if stop_after is not None and played >= stop_after:
                 return
             t0 = time.perf_counter()
@@ -274,7 +280,7 @@ class Run:
             self._write_rules()
             self._checkpoint()
             played += 1
-            if self.agent.real_episodes % self.cfg.curve_every == 0 or self.agent.real_episodes == self.cfg.episodes:
+            if self.agent.real_episodes % self.cfg.curve_every == 0 or self.agent.real_episodes == self.cfg.episodes or self.reached_stop:
                 plot_curve(self.metrics_path, self.out / "curve.png", f"{self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}{oracle_label(self.cfg.option, True)}")
             if progress:
                 progress(self)

@@ -95,6 +95,7 @@ class MiniGridDomain:
     ignore = ()
     fixed_world = False  # MiniGrid draws a new layout every episode
     record_budget = 200  # hilp record: the oracle's steps per trial
+    doubted_trials = 0  # K trials for every attempt
     record_subgoals = 40  # hilp record: attempts per episode at most
 
     def __init__(self, world: str = TASKS[0], settings: Optional[MiniGridSettings] = None):

@@ -73,6 +73,7 @@ class RobotNavDomain:
     def __init__(self, world: str = "train", settings: Optional[NavOptionConfig] = None):
         self.settings = settings or NavOptionConfig()
         self.budget = int(self.settings.budget)
+        self.doubted_trials = int(self.settings.doubted_trials)
         self.env = gym.make(self.env_id, **self.env_kwargs(world, self.settings))
         self.u = self.env.unwrapped
         self.world = self.u.layout.name

@@ -109,6 +109,7 @@ class RoomDomain:
     ignore = ("visited",)
     fixed_world = True  # one map: what was seen in one episode holds in the next
     record_budget = 100  # hilp record: the oracle's steps per trial
+    doubted_trials = 0  # K trials for every attempt: a failed one costs at most K × 12 steps
     record_subgoals = 100  # hilp record: attempts per episode at most
 
     def __init__(self, world: str = "train", settings: Optional[RoomSettings] = None):

@@ -41,6 +41,21 @@ def at_least(low: int):
     return parse
 
 
+def between(low: float, high: float):
+    """argparse type: a number in [low, high]."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"a number in [{low:g}, {high:g}], got {text!r}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"a number in [{low:g}, {high:g}], got {text!r}")
+        return value
+
+    return parse
+
+
 def world_inputs(world) -> list:
     """The file a --world names, if it names one (an output must never be it)."""
     return [world] if isinstance(world, str) and Path(world).exists() else []

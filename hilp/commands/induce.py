@@ -25,28 +25,16 @@ examples:
 
 
 def add_arguments(p) -> None:
-    from hilp.commands._common import at_least, seed
+    from hilp.commands._common import at_least, between, seed
 
     p.add_argument("log", metavar="LOG", help="transition log (.jsonl)")
     p.add_argument("--signature", metavar="SIG", required=True, help="signature of the domain: a .lp file, or a registered domain's name (room, robot_nav, ...) for its shipped one")
     p.add_argument("-o", "--output", metavar="RULES", required=True, help="rule file to write (.lp)")
     p.add_argument("--seed", type=seed, default=0, help="random seed of the search sample and the weights (default 0)")
     p.add_argument("--rounds", type=at_least(1), default=None, metavar="N", help="refine-and-retrain rounds per target (default 3)")
-    p.add_argument("--holdout", type=_share, default=0.2, metavar="F", help="share of the log kept out of training, by episode when it has five or more, to choose between programs and report held-out accuracy (default 0.2; 0: none)")
+    p.add_argument("--holdout", type=between(0.0, 0.9), default=0.2, metavar="F", help="share of the log kept out of training, by episode when it has five or more, to choose between programs and report held-out accuracy (default 0.2; 0: none)")
     p.add_argument("--workers", type=at_least(1), default=None, metavar="N", help="processes that ground coverage at once (default: every core)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
-
-
-def _share(text: str) -> float:
-    import argparse
-
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"a number in [0, 0.9], got {text!r}") from None
-    if not 0.0 <= value <= 0.9:
-        raise argparse.ArgumentTypeError(f"a number in [0, 0.9], got {text!r}")
-    return value
 
 
 def run(args) -> int:

@@ -72,3 +72,22 @@ def test_progress_reports_env_steps_while_pretraining_and_inside_an_episode(smal
     assert seen == sorted(seen) and seen[-1] == agent.env_steps
     assert any(2000 <= n <= 2600 for n in seen)  # reported during pre-training, before the first attempt
     assert len([n for n in seen if n > 2500]) >= 1
+
+
+@pytest.mark.parametrize("agent", ["ilp", "hdqn", "sdrl"])
+def test_a_subtask_whose_recent_trials_all_failed_is_attempted_with_one_trial(agent, small_layout):
+    from hilp.agents.hierarchy import AgentConfig
+    from hilp.agents.train import TrainConfig, make_agent
+
+    h = make_agent(TrainConfig(env="robot_nav", world=small_layout, agent=agent), AgentConfig(trials=4))
+    d = h.domain
+    here, red = atom("achieve_obj", "start"), atom("achieve_obj", 1)
+    assert d.doubted_trials == 1 and h.trials_for(here, red, None) == 4
+    for _ in range(AgentConfig().reward.max_tries + 1):  # unlearnable by eq. (2): more than N attempts, none through
+        h.table.record(here, red, [False] * 4)
+    assert h.trials_for(here, red, None) == 1
+    assert h.trials_for(here, atom("achieve_obj", 2), False) == 1  # the rules say it fails
+    h.table.record(here, red, [True])
+    assert h.trials_for(here, red, None) == 4  # a success gives the subtask its K trials back
+    room = make_agent(TrainConfig(env="room", world="train", agent=agent), AgentConfig(trials=4))
+    assert room.domain.doubted_trials == 0 and room.trials_for(here, red, False) == 4

@@ -146,3 +146,23 @@ def test_trained_rules_name_their_signature_so_check_needs_no_flag(open_map, tmp
     capsys.readouterr()
     assert main(["check", str(out / "rules.lp"), str(out / "transitions.jsonl")]) == 0
     assert "precondition accuracy" in capsys.readouterr().out
+
+
+def test_stop_at_ends_the_run_at_the_first_real_episode_whose_last_20_reach_the_rate(tmp_path, capsys):
+    from hilp.logic.resources import shipped
+
+    out = tmp_path / "run"
+    args = ["train", "--env", "room", "--world", "train", "--agent", "ilp", "--option", "oracle", "--rules", str(shipped("room", "reference.lp")),
+            "--episodes", "60", "--seed", "0", "--out", str(out), "--no-progress"]
+    assert main([*args, "--stop-at", "0.9"]) == 0
+    real = [r for r in csv.DictReader((out / "metrics.csv").open()) if r["model_episode"] == "0"]
+    rates = [float(r["success_rate_20"]) for r in real]
+    assert 20 <= len(real) < 60 and rates[-1] >= 0.9
+    assert all(rate < 0.9 for rate in rates[19:-1])  # no earlier episode past the 20th reached it
+    assert json.loads((out / "config.json").read_text())["stop-at"] == 0.9
+    assert main([*args, "--stop-at", "0.9", "--resume"]) == 0  # resumed, it is already there: nothing more
+    assert len([r for r in csv.DictReader((out / "metrics.csv").open()) if r["model_episode"] == "0"]) == len(real)
+    with pytest.raises(SystemExit) as bad:
+        main([*args[:-3], "--out", str(tmp_path / "bad"), "--stop-at", "1.5"])
+    assert bad.value.code == 2
+    assert "a number in [0, 1], got '1.5'" in capsys.readouterr().err

@@ -125,6 +125,7 @@ class LineDomain:
     ignore = ()
     fixed_world = True
     record_budget = 20
+    doubted_trials = 0
     record_subgoals = 30
 
     def __init__(self, world: str = "short", settings: Optional[LineSettings] = None):
