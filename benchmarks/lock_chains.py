@@ -12,8 +12,9 @@ keys, start and target sit at random cells of their walls and rooms.
     .venv/bin/python benchmarks/lock_chains.py --maps 10 --write-only --out runs/chains   # the maps alone
 
 prints, per map and agent, how many seeds reached 90 % success over the last 20 real episodes
-within the episodes, and the env steps to it (mean over the seeds that did). Runs already in
-``--out`` (a ``done`` file beside their metrics) are not run again.
+within the episodes, and the env steps to it (mean over the seeds that did). A run stops once it
+gets there (``hilp train --stop-at``). Runs already in ``--out`` (a ``done`` file beside their
+metrics) are not run again.
 """
 
 from __future__ import annotations
@@ -120,11 +121,11 @@ def steps_to(metrics: Path) -> tuple:
 
 
 def run(job: tuple) -> None:
-    agent, map_path, seed, episodes, out = job
+    agent, map_path, seed, episodes, out, stop_at = job
     if (out / "done").exists():
         return
     cmd = [sys.executable, "-m", "hilp", "train", "--env", "room", "--world", str(map_path), "--agent", agent,
-           "--episodes", str(episodes), "--seed", str(seed), "--out", str(out), "--no-progress"]
+           "--episodes", str(episodes), "--seed", str(seed), "--out", str(out), "--no-progress", "--stop-at", str(stop_at)]
     if out.exists():
         cmd.append("--resume")
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -139,6 +140,7 @@ def main(argv=None) -> int:
     ap.add_argument("--episodes", type=int, default=150)
     ap.add_argument("--out", default="runs/chains")
     ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--stop-at", type=float, default=THRESHOLD, help="hilp train --stop-at: end a run once it has reached the criterion (0: play every episode)")
     ap.add_argument("--write-only", action="store_true", help="write the maps and stop")
     args = ap.parse_args(argv)
     out = Path(args.out)
@@ -151,7 +153,7 @@ def main(argv=None) -> int:
     if args.write_only:
         print(f"wrote {len(maps)} maps to {out / 'maps'}")
         return 0
-    jobs = [(a, m, s, args.episodes, out / a / m.stem / f"seed{s}") for m in maps for a in args.agents for s in args.seeds]
+    jobs = [(a, m, s, args.episodes, out / a / m.stem / f"seed{s}", args.stop_at) for m in maps for a in args.agents for s in args.seeds]
     with ThreadPoolExecutor(args.jobs) as pool:
         list(pool.map(run, jobs))
     print("| map | locks | " + " | ".join(f"{a}: seeds at 90 % · mean steps" for a in args.agents) + " |")
