@@ -176,8 +176,9 @@ def read_config(path) -> list:
 
 def config_action():
     """The argparse action of ``hilp train --config FILE``: the file's settings, where the command
-    line does not give its own (a flag after ``--config`` always wins; one before it wins when its
-    value differs from the flag's default)."""
+    line does not give its own (a flag after ``--config`` always wins; one before it wins too —
+    ``parser.given``, set by :func:`hilp.cli.main`, names the command line's flags — and, where the
+    parser was built elsewhere, when its value differs from the flag's default)."""
     import argparse
 
     class ConfigAction(argparse.Action):
@@ -191,7 +192,7 @@ def config_action():
                 action = actions.get(flag)
                 if action is None or flag in ("--out", "--config", "--resume", "--no-progress", "--tensorboard"):
                     raise argparse.ArgumentError(self, f"{values}: {flag[2:]!r} is not a setting hilp train reads from a configuration")
-                if getattr(namespace, action.dest, None) != action.default:
+                if flag in getattr(parser, "given", ()) or getattr(namespace, action.dest, None) != action.default:
                     continue  # given on the command line before --config
                 try:
                     value = action.type(text) if action.type else text

@@ -71,6 +71,9 @@ def test_config_json_holds_every_setting_and_config_runs_it_again(open_map, tmp_
     third = tmp_path / "c"  # the command line wins, before or after --config
     assert main(["train", "--seed", "6", "--config", str(first / "config.json"), "--episodes", "1", "--out", str(third), "--no-progress"]) == 0
     assert json.loads((third / "config.json").read_text())["seed"] == 6 and len(table(third / "episodes.csv")) == 1
+    fourth = tmp_path / "d"  # ... also when the value it gives is the flag's default
+    assert main(["train", "--seed", "0", "--config", str(first / "config.json"), "--episodes", "1", "--out", str(fourth), "--no-progress"]) == 0
+    assert json.loads((fourth / "config.json").read_text())["seed"] == 0
 
 
 def test_a_bad_config_file_is_refused_naming_it(tmp_path, capsys):
