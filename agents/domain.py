@@ -81,6 +81,8 @@ class Option(Policy, Protocol):
 
     def load_state_dict(self, d: dict) -> None: ...
 
+    def losses(self) -> dict: ...  # {"losses/NAME": mean} of its updates since the last call, then forgotten ({} if none)
+
 
 class TrialLog(NamedTuple):
     """One finished trial, for :meth:`Domain.relabel`: the subgoal, the actions taken, the outcome."""

@@ -141,6 +141,10 @@ class Hierarchy:
         if self.progress is not None:
             self.progress(self.env_steps + steps)
 
+    def losses(self) -> dict:
+        """The option's and the high level's loss statistics since the last call (``losses/`` names)."""
+        return {**self.option.losses(), **self.q.losses()}
+
     def trials_for(self, here, subgoal, expect: Optional[bool]) -> int:
         """K, or the domain's ``doubted_trials`` (when not 0) for an attempt the agent doubts: its
         transition model says it will fail (``expect`` False), or the subtask (here, subgoal) is

@@ -25,6 +25,7 @@ from hilp.logic.contract import dynamic_atoms
 from hilp.logic.signature import Signature
 
 from .high_level import EpsilonGreedy, HighLevelConfig, TabularQ
+from .runlog import LossMeans
 
 STATE_DIMS, SUBGOAL_DIMS = 256, 64
 HIDDEN, LR, BATCH, CAPACITY, TARGET_EVERY = 64, 1e-3, 32, 5000, 200
@@ -51,6 +52,7 @@ class DeepQ(EpsilonGreedy):
         self.rng = np.random.default_rng(seed)
         self.replay: deque = deque(maxlen=CAPACITY)
         self.updates = 0
+        self._losses = LossMeans()
 
     @staticmethod
     def _network() -> nn.Module:
@@ -87,9 +89,13 @@ class DeepQ(EpsilonGreedy):
         self.optimizer.zero_grad()
         loss.backward()
         self.optimizer.step()
+        self._losses.add({"losses/high_td_loss": float(loss.detach())})
         self.updates += 1
         if self.updates % TARGET_EVERY == 0:
             self.target.load_state_dict(self.net.state_dict())
+
+    def losses(self) -> dict:
+        return self._losses.take()
 
     # -- checkpoints: weights as tensors, the rest as JSON -------------------------------------
     def state_dict(self) -> dict:

@@ -64,6 +64,10 @@ class EpsilonGreedy:
             return subgoals[int(rng.integers(len(subgoals)))]
         return self.greedy(state, subgoals, rng)
 
+    def losses(self) -> dict:
+        """Loss statistics since the last call (``losses/`` names); a Q table has none."""
+        return {}
+
     def greedy(self, state: frozenset, subgoals: Sequence, rng: np.random.Generator):
         v = self.values(state, subgoals)
         best = np.flatnonzero(v >= v.max() - 1e-9)

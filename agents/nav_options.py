@@ -39,6 +39,7 @@ from hilp.envs.robot_nav import labels
 
 from .nav_config import NavOptionConfig, PPOConfig  # noqa: F401  (PPOConfig re-exported)
 from .ppo import PPOAgent
+from .runlog import LossMeans
 from .solver import run_trial
 
 log = logging.getLogger(__name__)
@@ -88,6 +89,7 @@ class NavOption:
                 agent.model.actor[-1].bias[0] = config.init_forward
         self.steps = 0
         self._current = next(iter(self.agents.values()))
+        self._losses = LossMeans()
 
     def agent(self, target: int) -> PPOAgent:
         key = target if self.config.per_subgoal else 0
@@ -107,8 +109,13 @@ class NavOption:
         return self._current.act(self._input(x), self.deterministic and not explore)
 
     def observe(self, x, a, r: float, x2, terminal: bool, truncated: bool, rng=None) -> None:
-        self._current.store(self._input(x), a, r, self._input(x2), terminal, truncated)
+        stats = self._current.store(self._input(x), a, r, self._input(x2), terminal, truncated)
+        if stats is not None:
+            self._losses.add(stats)
         self.steps += 1
+
+    def losses(self) -> dict:
+        return self._losses.take()
 
     def remember(self, x, a, r: float, x2, terminal: bool) -> None:
         """On-policy PPO learns only from its own steps: hindsight copies are not kept."""

@@ -30,6 +30,8 @@ import numpy as np
 import torch
 from torch import nn
 
+from .runlog import LossMeans
+
 torch.set_num_threads(1)  # tiny networks: threads cost more than they give
 
 
@@ -149,6 +151,7 @@ class DQNOption:
         self.steps = 0
         self.updates = 0
         self.last_loss = float("nan")
+        self._losses = LossMeans()
         self._weights = None
 
     @property
@@ -183,10 +186,14 @@ class DQNOption:
         self.steps += 1
         if self.steps >= c.learning_starts and self.steps % c.train_every == 0:
             self.last_loss = dqn_update(self.q, self.target, self.optimizer, self.replay.sample(rng, c.batch), c.gamma)
+            self._losses.add({"losses/option_td_loss": self.last_loss})
             self._weights = None
             self.updates += 1
             if self.updates % c.target_every == 0:
                 self.target.load_state_dict(self.q.state_dict())
+
+    def losses(self) -> dict:
+        return self._losses.take()
 
     # -- checkpoints -----------------------------------------------------------------------------
     def state_dict(self) -> dict:

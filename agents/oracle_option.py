@@ -58,6 +58,9 @@ class OracleOption:
     def remember(self, x, a, r: float, x2, terminal: bool) -> None:
         """Hindsight copies teach an oracle nothing."""
 
+    def losses(self) -> dict:
+        return {}
+
     def state_dict(self) -> dict:
         return {"oracle": torch.tensor([self.steps])}
 

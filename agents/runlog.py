@@ -14,10 +14,16 @@ model episodes apart, TensorBoard event files, and the resolved configuration.
 - With ``--tensorboard``, the same scalars as TensorBoard event files in ``DIR/tb`` (real episodes
   at ``global_step``; model episodes as ``model/...`` at their running count), written with
   ``torch.utils.tensorboard`` — the optional extra ``hilp[tensorboard]``.
+- ``losses.csv``: after each real episode (and the model episodes after it), the mean of every loss
+  statistic of the updates since the one before, one row per statistic (``global_step``,
+  ``episode``, ``name``, ``value``; names as SB3/CleanRL have them): ``losses/option_td_loss`` (a
+  DQN option's Huber TD loss), ``losses/policy_loss``, ``losses/value_loss``, ``losses/entropy``,
+  ``losses/clipfrac``, ``losses/approx_kl``, ``losses/explained_variance`` (a PPO option's, per
+  update), ``losses/high_td_loss`` (the DQN high level's). No row for what did not update (the
+  tabular high level, an oracle low level); steps of option pre-training come with episode 1. With
+  ``--tensorboard`` the same scalars at ``global_step``.
 - ``config.json``: every setting of the run, resolved (defaults included), as ``{flag: value}``
   with hilp train's flag names; ``hilp train --config DIR/config.json`` runs it again.
-
-The agents keep no loss values, so there is no ``losses/`` column.
 """
 
 from __future__ import annotations
@@ -32,7 +38,28 @@ from hilp.logic.fileio import atomic_write_text
 
 COLUMNS = ("global_step", "episode", "charts/episodic_return", "charts/episodic_length", "charts/high_level_steps", "charts/success",
            "charts/success_rate", "charts/subtask_success_rate", "charts/epsilon", "charts/rules", "charts/SPS", "time/seconds")
-REAL, MODEL = "episodes.csv", "model_episodes.csv"
+REAL, MODEL, LOSSES = "episodes.csv", "model_episodes.csv", "losses.csv"
+LOSS_COLUMNS = ("global_step", "episode", "name", "value")
+
+
+class LossMeans:
+    """The loss statistics of the updates since the last :meth:`take`, by ``losses/`` name."""
+
+    def __init__(self):
+        self._sum: dict = {}
+        self._n: dict = {}
+
+    def add(self, stats: dict) -> None:
+        for name, value in stats.items():
+            if value == value:  # NaN (a PPO rollout with no variance to explain) is left out
+                self._sum[name] = self._sum.get(name, 0.0) + float(value)
+                self._n[name] = self._n.get(name, 0) + 1
+
+    def take(self) -> dict:
+        """``{name: mean}`` since the last call, and forget them."""
+        out = {name: self._sum[name] / self._n[name] for name in sorted(self._sum)}
+        self._sum, self._n = {}, {}
+        return out
 TB_HINT = "TensorBoard logging is an optional extra: pip install 'hilp[tensorboard]' (or pip install tensorboard)"
 
 
@@ -49,6 +76,7 @@ class EpisodeLog:
         self.model_episodes = 0
         for name in (REAL, MODEL):
             atomic_write_text(self.out / name, ",".join(COLUMNS) + "\n")
+        atomic_write_text(self.out / LOSSES, ",".join(LOSS_COLUMNS) + "\n")
 
     def resume(self, real: int, model: int) -> None:
         """Cut the files back to what a checkpoint after ``real`` real and ``model`` model episodes had
@@ -63,6 +91,28 @@ class EpisodeLog:
             if len(lines) > keep + 1:
                 atomic_write_text(path, "".join(lines[:keep + 1]))
         self.model_episodes = model
+        losses = self.out / LOSSES
+        if not losses.exists():  # a run of an older hilp: its losses were never logged
+            atomic_write_text(losses, ",".join(LOSS_COLUMNS) + "\n")
+            return
+        lines = losses.read_text(encoding="utf-8").splitlines(keepends=True)
+        kept = lines[:1] + [line for line in lines[1:] if int(line.split(",")[1]) <= real]
+        if len(kept) < len(lines):
+            atomic_write_text(losses, "".join(kept))
+
+    def write_losses(self, global_step: int, episode: int, losses: dict) -> None:
+        """Append one row per loss statistic (and TensorBoard scalars at ``global_step``)."""
+        if not losses:
+            return
+        with (self.out / LOSSES).open("a", encoding="utf-8", newline="") as h:
+            w = csv.writer(h, lineterminator="\n")
+            for name, value in losses.items():
+                w.writerow([global_step, episode, name, repr(float(value))])
+        if self.tensorboard:
+            self._writer_or_fail()
+            for name, value in losses.items():
+                self._writer.add_scalar(name, float(value), global_step)
+            self._writer.flush()
 
     def _rebuild(self) -> None:
         from .train import read_metrics
@@ -93,13 +143,16 @@ class EpisodeLog:
         if self.tensorboard:
             self._events(values)
 
-    def _events(self, values: list) -> None:
+    def _writer_or_fail(self) -> None:
         if self._writer is None:
             try:
                 from torch.utils.tensorboard import SummaryWriter
             except ImportError:
                 raise HilpError(f"--tensorboard: {TB_HINT}") from None
             self._writer = SummaryWriter(str(self.out / "tb"))
+
+    def _events(self, values: list) -> None:
+        self._writer_or_fail()
         for model, row in values:
             step = row[1] if model else row[0]
             for name, value in zip(COLUMNS[1:], row[1:]):

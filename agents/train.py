@@ -246,6 +246,7 @@ class Run:
                 w.writerow(rows[-1])
                 self.rows += 1
         self.episode_log.write([dict(zip(COLUMNS, row), episode_steps=r.env_steps) for row, r in zip(rows, results)])
+        self.episode_log.write_losses(self.agent.env_steps, self.agent.real_episodes, self.agent.losses())
         with self.log_path.open("a", encoding="utf-8") as h:
             for r in results:
                 for t in r.transitions:

@@ -52,11 +52,28 @@ def test_resume_cuts_the_episode_files_back_to_the_checkpoint(open_map, tmp_path
     cut.train(stop_after=2)
     with open(tmp_path / "cut" / "episodes.csv", "a") as h:  # an episode logged, then killed before its checkpoint
         h.write("999,3,0,0,0,0,0,0,0,0,0,0\n")
+    with open(tmp_path / "cut" / "losses.csv", "a") as h:
+        h.write("999,3,losses/option_td_loss,0.5\n")
     again = fresh(tmp_path / "cut")
     again.start(True)
     again.train()
-    for name in ("episodes.csv", "model_episodes.csv", "metrics.csv"):
+    for name in ("episodes.csv", "model_episodes.csv", "metrics.csv", "losses.csv"):
         assert table(tmp_path / "cut" / name) == table(tmp_path / "whole" / name)
+
+
+@pytest.mark.parametrize("high", ["tabular", "dqn"])
+def test_losses_csv_holds_the_mean_losses_of_each_real_episode_at_its_global_step(open_map, tmp_path, high):
+    out = tmp_path / high
+    assert main(["train", "--map", open_map, "--agent", "hdqn", "--episodes", "3", "--seed", "1", "--high-kind", high, "--out", str(out), *FAST]) == 0
+    rows = table(out / "losses.csv")
+    real = table(out / "episodes.csv")
+    names = {"losses/option_td_loss"} | ({"losses/high_td_loss"} if high == "dqn" else set())
+    assert {r["name"] for r in rows} == names
+    for r in rows:
+        assert float(r["value"]) >= 0.0 and r["global_step"] == real[int(r["episode"]) - 1]["global_step"]
+    oracle = tmp_path / "oracle"  # an oracle low level and a Q table learn from no loss: a header only
+    assert main(["train", "--map", open_map, "--agent", "hdqn", "--option", "oracle", "--episodes", "2", "--out", str(oracle), *FAST]) == 0
+    assert (oracle / "losses.csv").read_text() == "global_step,episode,name,value\n"
 
 
 def test_config_json_holds_every_setting_and_config_runs_it_again(open_map, tmp_path):
