@@ -315,4 +315,12 @@ def progress_of(run: Path) -> int:
 
 
 def finished(run: Path, episodes: int) -> bool:
-    return progress_of(run) >= episodes
+    """The run has played its episodes, or its checkpoint says it stopped before them (``--stop-at``,
+    ``--max-env-steps``)."""
+    if progress_of(run) >= episodes:
+        return True
+    try:
+        with (Path(run) / "checkpoint.json").open(encoding="utf-8") as h:
+            return json.load(h).get("stopped") is True
+    except (ValueError, AttributeError, OSError):
+        return False

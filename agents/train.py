@@ -58,6 +58,7 @@ class TrainConfig:
     curve_every: int = 10  # real episodes between redraws of curve.png
     from_run: Optional[str] = None  # a finished run whose rules, options and subtask statistics this one starts from
     option: str = "learned"  # low level: learned (the domain's learned option) or oracle (an ablation: agents/oracle_option.py)
+    max_env_steps: int = 0  # stop before the next real episode once the run has taken this many env steps (a cap: the run is then censored; 0: none)
     stop_at: float = 0.0  # stop before --episodes once the success rate over the last 20 real episodes reaches this, after 20 of them (benchmarks that need only the env steps to it; 0: play every episode)
 
 
@@ -229,6 +230,7 @@ class Run:
         state = {
             "config": asdict(self.cfg), "settings": self.settings, "tensors": name, "rows": self.rows,
             "transitions": self.transitions, "seconds": self.seconds, "recent": self.recent, "agent": self.agent.to_json(),
+            "stopped": self.reached_stop or self.reached_cap,  # ended before --episodes by --stop-at or --max-env-steps
         }
         atomic_write_text(self.out / "checkpoint.json", json.dumps(state))
         for old in self.out.glob("checkpoint-*.pt"):
@@ -267,11 +269,16 @@ class Run:
         """``--stop-at`` is set and the last 20 real episodes reach it."""
         return bool(self.cfg.stop_at) and len(self.recent) >= WINDOW and self.success_rate >= self.cfg.stop_at
 
+    @property
+    def reached_cap(self) -> bool:
+        """``--max-env-steps`` is set and the run has taken that many env steps."""
+        return bool(self.cfg.max_env_steps) and self.agent.env_steps >= self.cfg.max_env_steps
+
     # -- the loop --------------------------------------------------------------------------------
     def train(self, progress: Optional[Callable[["Run"], None]] = None, stop_after: Optional[int] = None) -> None:
         """Play real episodes until ``cfg.episodes`` (or ``stop_after`` more, for tests)."""
         played = 0
-        while self.agent.real_episodes < self.cfg.episodes and not self.reached_stop:
+        while self.agent.real_episodes < self.cfg.episodes and not self.reached_stop and not self.reached_cap:
             if stop_after is not None and played >= stop_after:
                 return
             t0 = time.perf_counter()
@@ -281,7 +288,7 @@ class Run:
             self._write_rules()
             self._checkpoint()
             played += 1
-            if self.agent.real_episodes % self.cfg.curve_every == 0 or self.agent.real_episodes == self.cfg.episodes or self.reached_stop:
+            if self.agent.real_episodes % self.cfg.curve_every == 0 or self.agent.real_episodes == self.cfg.episodes or self.reached_stop or self.reached_cap:
                 plot_curve(self.metrics_path, self.out / "curve.png", f"{self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}{oracle_label(self.cfg.option, True)}")
             if progress:
                 progress(self)

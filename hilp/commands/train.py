@@ -50,7 +50,7 @@ def add_arguments(p) -> None:
     from hilp.agents.ilp_agent import ILPConfig
     from hilp.agents.sdrl import SDRLConfig
     from hilp.agents.train import AGENTS
-    from hilp.commands._common import add_env_source, between
+    from hilp.commands._common import add_env_source, at_least, between
 
     add_env_source(p, default="room")
     p.add_argument("--agent", choices=AGENTS, default="ilp", help="agent (default ilp)")
@@ -63,6 +63,7 @@ def add_arguments(p) -> None:
     p.add_argument("--rules", metavar="FILE", help="transfer of rules only: start the ilp agent from this rule file (a run's rules.lp, or rules edited by hand)")
     p.add_argument("--from", dest="from_run", metavar="RUN", help="transfer of rules, options and subtask statistics: start from the finished run in folder RUN (same --env; the ilp agent takes RUN/rules.lp)")
     p.add_argument("--resume", action="store_true", help="continue the run in DIR from its last checkpoint")
+    p.add_argument("--max-env-steps", type=at_least(0), default=0, metavar="N", help="stop before the next real episode once the run has taken N env steps, pre-training included (a cap: such a run is a bound; default 0: none)")
     p.add_argument("--stop-at", type=between(0.0, 1.0), default=0.0, metavar="RATE", help="stop before --episodes once the success rate over the last 20 real episodes reaches RATE (0 to 1), after 20 of them: for benchmarks that need only the env steps to it (default 0: play every episode)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     from hilp.agents.runlog import config_action
@@ -115,7 +116,7 @@ def run(args) -> int:
             name = Path(given).name
             if name in ("rules.lp", "rule-changes.txt", "transitions.jsonl", "metrics.csv", "checkpoint.json", "curve.png") or name.startswith("checkpoint-"):
                 raise OutputError(f"{given}: is an input, and the run in {args.out} writes its {name}; choose another --out")
-    cfg = TrainConfig(env=args.env, world=world, agent=args.agent, episodes=args.episodes, seed=args.seed, from_run=args.from_run, option=args.option, stop_at=args.stop_at)
+    cfg = TrainConfig(env=args.env, world=world, agent=args.agent, episodes=args.episodes, seed=args.seed, from_run=args.from_run, option=args.option, stop_at=args.stop_at, max_env_steps=args.max_env_steps)
     agent_cfg = config_from_arguments(args, AgentConfig, "")
     ilp_cfg = config_from_arguments(args, ILPConfig, "ilp")
     sdrl_cfg = config_from_arguments(args, SDRLConfig, "sdrl")
@@ -135,7 +136,7 @@ def run(args) -> int:
     run.start(args.resume)
     if fresh or not (Path(args.out) / "config.json").exists():
         local = lambda p: str(Path(p).resolve()) if p is not None and Path(p).exists() else p  # noqa: E731 (files: absolute, so the config works from anywhere)
-        top = {"env": cfg.env, "world": local(cfg.world), "agent": cfg.agent, "episodes": cfg.episodes, "seed": cfg.seed, "rules": local(args.rules), "from": local(args.from_run), "option": cfg.option, "stop-at": cfg.stop_at}
+        top = {"env": cfg.env, "world": local(cfg.world), "agent": cfg.agent, "episodes": cfg.episodes, "seed": cfg.seed, "rules": local(args.rules), "from": local(args.from_run), "option": cfg.option, "stop-at": cfg.stop_at, "max-env-steps": cfg.max_env_steps}
         runlog.write_config(args.out, runlog.resolved(top, [("", agent_cfg), ("ilp", ilp_cfg), ("sdrl", sdrl_cfg), (_prefix(args.env), settings)]))
     bar = None
     if not args.no_progress:

@@ -148,7 +148,7 @@ def test_trained_rules_name_their_signature_so_check_needs_no_flag(open_map, tmp
     assert "precondition accuracy" in capsys.readouterr().out
 
 
-def test_stop_at_ends_the_run_at_the_first_real_episode_whose_last_20_reach_the_rate(tmp_path, capsys):
+def test_stop_at_and_max_env_steps_end_a_run_early_and_a_sweep_takes_it_as_finished(tmp_path, capsys):
     from hilp.logic.resources import shipped
 
     out = tmp_path / "run"
@@ -162,6 +162,14 @@ def test_stop_at_ends_the_run_at_the_first_real_episode_whose_last_20_reach_the_
     assert json.loads((out / "config.json").read_text())["stop-at"] == 0.9
     assert main([*args, "--stop-at", "0.9", "--resume"]) == 0  # resumed, it is already there: nothing more
     assert len([r for r in csv.DictReader((out / "metrics.csv").open()) if r["model_episode"] == "0"]) == len(real)
+    from hilp.agents.sweep_config import finished
+
+    assert json.loads((out / "checkpoint.json").read_text())["stopped"] is True and finished(out, 60)  # a sweep skips it
+    capped = tmp_path / "capped"
+    assert main([*args[:-3], "--out", str(capped), "--no-progress", "--max-env-steps", "300"]) == 0
+    steps = [int(r["env_steps"]) for r in csv.DictReader((capped / "metrics.csv").open()) if r["model_episode"] == "0"]
+    assert steps[-1] >= 300 and all(n < 300 for n in steps[:-1])  # stops before the episode after the cap
+    assert finished(capped, 60) and not finished(tmp_path / "nothing", 60)
     with pytest.raises(SystemExit) as bad:
         main([*args[:-3], "--out", str(tmp_path / "bad"), "--stop-at", "1.5"])
     assert bad.value.code == 2
