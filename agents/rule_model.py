@@ -142,10 +142,10 @@ class RuleModel:
 
     def training_set(self) -> list:
         """B as the learner sees it: each distinct transition as often as seen (at most 20 times),
-        less the failures of a subgoal from a state in which the same subgoal has succeeded — the
-        same events (those the high level ignores aside) and every property the success's state
-        held held by the failure's too (the agent adds the properties it has seen on the map, which
-        grow from episode to episode; they do not change). The precondition is a function of the
+        less the failures of a subgoal from a state in which the same subgoal has succeeded: the
+        same events (those the high level ignores aside), and the failure's state knows every
+        property the success's state knew (the agent adds the properties it has seen on the map,
+        which grow from episode to episode; they do not change). The precondition is a function of the
         symbolic state (Section 4.1), so one success shows it holds there, and a failure there is
         the option's, not the world's: counted as a negative, an immature option's failures at a
         lock it has opened outweigh the openings and the learner drops the lock's clause. With a
