@@ -113,8 +113,10 @@ class RobotNavDomain:
         return self.u.solved
 
     def subgoals(self, state: frozenset, known: frozenset = frozenset()) -> list:
-        """``achieve_obj(Y)`` of the circles named in the state (never ``start``, which no option reaches); cached."""
-        return self._offer(state, known)
+        """``achieve_obj(Y)`` of the circles named in the state, cached: never ``start``, which no
+        option reaches, nor the circle the robot stands in — re-entering it changes no atom (its
+        visit is counted already), so it is a subtask of no use that costs about 100 steps."""
+        return [g for g in self._offer(state, known) if g not in state]
 
     def save(self):
         return self.u.snapshot()

@@ -91,3 +91,13 @@ def test_a_subtask_whose_recent_trials_all_failed_is_attempted_with_one_trial(ag
     assert h.trials_for(here, red, None) == 4  # a success gives the subtask its K trials back
     room = make_agent(TrainConfig(env="room", world="train", agent=agent), AgentConfig(trials=4))
     assert room.domain.doubted_trials == 0 and room.trials_for(here, red, False) == 4
+
+
+def test_the_circle_the_robot_stands_in_is_not_offered(small_layout):
+    d = make("robot_nav", small_layout)
+    d.reset(seed=0)
+    red = atom("achieve_obj", 1)
+    assert attempt(d, red, d.oracle(), 1, d.budget, np.random.default_rng(0)).transition.success
+    here = d.state()
+    assert red in here and red not in d.subgoals(here)
+    assert {str(g) for g in d.subgoals(here)} == {"achieve_obj(2)", "achieve_obj(3)"}
