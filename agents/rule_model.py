@@ -11,8 +11,11 @@ cost to a handful of fits per run. An unexplained success (something the rules d
 such as the first lock opened) triggers a fit after ``min_gap`` real episodes; unexplained failures
 alone — often an immature option failing where the rules say the subgoal is achievable, which no
 rule can explain, but also a lock the rules wrongly let through — after a gap that starts at
-``min_gap`` and doubles, up to ``refit_gap``, each time such a fit leaves the rules as they were
-(a fit that changes them starts it again). A failure from a state in which the same subgoal has
+``min_gap`` and doubles, up to ``refit_gap``, each time such a fit leaves ``rules.lp`` as it was;
+a fit that changes it starts the gap again. ``rules.lp`` changes with its clauses and with the
+coverage its comments give, which moves as B grows: while the buffer grows and failures stay
+unexplained, the model is re-learnt after nearly every real episode (on lock-chain map chain4,
+seed 1: 72 fits in 72 episodes, about 16 s an episode by the end). A failure from a state in which the same subgoal has
 succeeded is left out of what the learner sees (:meth:`RuleModel.training_set`).
 
 Predictions (:meth:`RuleModel.predict`) always come from the current ``.lp`` rules through
@@ -44,7 +47,7 @@ log = logging.getLogger(__name__)
 @dataclass(frozen=True)
 class ModelConfig:
     min_gap: int = 1  # real episodes between re-learnings when a success is unexplained
-    refit_gap: int = 25  # most real episodes between re-learnings when only failures are unexplained (the gap starts at min_gap and doubles while re-learning changes nothing)
+    refit_gap: int = 25  # most real episodes between re-learnings when only failures are unexplained (the gap starts at min_gap and doubles while re-learning leaves rules.lp as it was)
     max_buffer: int = 5000  # distinct transitions kept in the model's buffer B (oldest dropped first)
     tolerance: float = 0.05  # a precondition clause drops a literal whose only use is to exclude failures weighing at most this share of its positives (hilp.learner Settings.tolerance)
 
