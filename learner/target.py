@@ -258,8 +258,8 @@ class TaskLearner:
                 self.coverage[str(clause)] = ids
                 changed = True
                 dropped += 1
-        if not dropped:
-            return ch, 0
+        if np.array_equal(ids, self.coverage[str(ch.clause)]):  # the same examples: the same counts
+            return replace(ch, clause=clause), dropped
         labels, weights = self.examples.labels(), self.examples.weights()
         return replace(ch, clause=clause, positives=float(weights[ids][labels[ids] == 1].sum()), negatives=float(weights[ids][labels[ids] == 0].sum())), dropped
 
