@@ -41,6 +41,8 @@ COLUMNS = ("global_step", "episode", "charts/episodic_return", "charts/episodic_
 REAL, MODEL, LOSSES = "episodes.csv", "model_episodes.csv", "losses.csv"
 LOSS_COLUMNS = ("global_step", "episode", "name", "value")
 
+TB_HINT = "TensorBoard logging is an optional extra: pip install 'hilp[tensorboard]' (or pip install tensorboard)"
+
 
 class LossMeans:
     """The loss statistics of the updates since the last :meth:`take`, by ``losses/`` name."""
@@ -60,7 +62,6 @@ class LossMeans:
         out = {name: self._sum[name] / self._n[name] for name in sorted(self._sum)}
         self._sum, self._n = {}, {}
         return out
-TB_HINT = "TensorBoard logging is an optional extra: pip install 'hilp[tensorboard]' (or pip install tensorboard)"
 
 
 class EpisodeLog:
@@ -96,7 +97,7 @@ class EpisodeLog:
             atomic_write_text(losses, ",".join(LOSS_COLUMNS) + "\n")
             return
         lines = losses.read_text(encoding="utf-8").splitlines(keepends=True)
-        kept = lines[:1] + [line for line in lines[1:] if int(line.split(",")[1]) <= real]
+        kept = lines[:1] + [line for line in lines[1:] if _episode_of(line) <= real]
         if len(kept) < len(lines):
             atomic_write_text(losses, "".join(kept))
 
@@ -257,3 +258,12 @@ def config_action():
             setattr(namespace, self.dest, values)
 
     return ConfigAction
+
+
+def _episode_of(line: str) -> float:
+    """The episode of a ``losses.csv`` row; infinity for a row cut short by a kill (dropped on resume)."""
+    parts = line.split(",")
+    try:
+        return int(parts[1]) if len(parts) == len(LOSS_COLUMNS) and line.endswith("\n") else float("inf")
+    except ValueError:
+        return float("inf")

@@ -53,7 +53,7 @@ def test_resume_cuts_the_episode_files_back_to_the_checkpoint(open_map, tmp_path
     with open(tmp_path / "cut" / "episodes.csv", "a") as h:  # an episode logged, then killed before its checkpoint
         h.write("999,3,0,0,0,0,0,0,0,0,0,0\n")
     with open(tmp_path / "cut" / "losses.csv", "a") as h:
-        h.write("999,3,losses/option_td_loss,0.5\n")
+        h.write("999,3,losses/option_td_loss,0.5\n1000,3,losses/opt")  # ... and a row cut short
     again = fresh(tmp_path / "cut")
     again.start(True)
     again.train()
