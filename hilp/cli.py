@@ -72,8 +72,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     # Build only the named command's arguments ("": none, for --help and --version): a command
     # imports what it needs and nothing more.
     parser = build_parser(next((a for a in argv if not a.startswith("-")), ""))
+    given = frozenset(a.split("=", 1)[0] for a in argv if a.startswith("--"))  # flags on the command line, for --config
     for p in parser.commands.values():
-        p.given = frozenset(a.split("=", 1)[0] for a in argv if a.startswith("--"))  # flags on the command line, for --config
+        p.given = given
     args, unknown = parser.parse_known_args(argv)
     if unknown:
         (parser.commands.get(args.command) or parser).error(f"unrecognized arguments: {' '.join(unknown)}")

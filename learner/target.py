@@ -24,7 +24,7 @@ from hilp.logic.terms import Atom, Clause, Literal, Var, variables_of
 from .candidates import SearchSettings, search
 from .coverage import Examples, cover
 from .examples import Task
-from .extract import Chosen, crisp_errors, distinct_columns, extract, greedy, simplicity
+from .extract import Chosen, crisp_errors, distinct_columns, extract, greedy, prune, simplicity
 from .model import TrainSettings, compress, fit, program
 
 log = logging.getLogger(__name__)
@@ -246,12 +246,13 @@ class TaskLearner:
         would write. The root literals (``cur_act``, the subgoal, the deleted atom) stay.
         """
         clause, ids = ch.clause, self.coverage[str(ch.clause)]
+        labels, weights = self.examples.labels(), self.examples.weights()
         changed, dropped = True, 0
         while changed:
             changed = False
             shorter = [self.refiner.canonical(Clause(clause.head, clause.body[:i] + clause.body[i + 1 :])) for i in range(len(clause.body))]
             shorter = [c for c in shorter if c.is_safe() and self._keeps_root(c)]
-            same = [(c, got) for c, got in zip(shorter, self.coverage_of(shorter)) if self._as_good(got, ids)]
+            same = [(c, got) for c, got in zip(shorter, self.coverage_of(shorter)) if self._as_good(got, ids, labels, weights)]
             if same:
                 clause, ids = min(same, key=lambda e: (len(e[1]), simplicity(e[0])))
                 self.pool.setdefault(str(clause), clause)
@@ -260,10 +261,9 @@ class TaskLearner:
                 dropped += 1
         if np.array_equal(ids, self.coverage[str(ch.clause)]):  # the same examples: the same counts
             return replace(ch, clause=clause), dropped
-        labels, weights = self.examples.labels(), self.examples.weights()
         return replace(ch, clause=clause, positives=float(weights[ids][labels[ids] == 1].sum()), negatives=float(weights[ids][labels[ids] == 0].sum())), dropped
 
-    def _as_good(self, got: np.ndarray, ids: np.ndarray) -> bool:
+    def _as_good(self, got: np.ndarray, ids: np.ndarray, labels: np.ndarray, weights: np.ndarray) -> bool:
         """Whether a clause deriving ``got`` may stand for one deriving ``ids`` (a superset: it has
         one body item less): the same examples, or, for a precondition under ``tolerance``, more
         negatives only up to that share of the positives it derives (:class:`Settings`)."""
@@ -272,31 +272,23 @@ class TaskLearner:
         tol = self.settings.tolerance
         if not tol or self.task.target.part != PRECONDITION:
             return False
-        labels, weights = self.examples.labels(), self.examples.weights()
         extra = np.setdiff1d(got, ids, assume_unique=True)
         added = float(weights[extra][labels[extra] == 0].sum())
         return added <= tol * float(weights[got][labels[got] == 1].sum())
 
     def prune_reduced(self, program: list[Chosen]) -> tuple[list[Chosen], int]:
         """``program`` less, smallest first, every clause whose removal adds no crisp error now that
-        reducing under ``tolerance`` made others more general; and how many went."""
+        reducing under ``tolerance`` made others more general (:func:`extract.prune` on the reduced
+        clauses' coverage); and how many went."""
         if not self.settings.tolerance or len(program) < 2:
             return program, 0
         labels, weights = self.examples.labels(), self.examples.weights()
+        matrix = np.zeros((len(labels), len(program)), dtype=bool)
+        for j, ch in enumerate(program):
+            matrix[self.coverage[str(ch.clause)], j] = True
         cost = weights * np.where(labels == 1, self.settings.miss_cost, 1.0)
-
-        def errors(kept: list[Chosen]) -> float:
-            fired = np.zeros(len(labels), dtype=bool)
-            for ch in kept:
-                fired[self.coverage[str(ch.clause)]] = True
-            return float(cost[fired != (labels == 1)].sum())
-
-        kept, base = list(program), errors(program)
-        for ch in sorted(program, key=lambda ch: (ch.positives, simplicity(ch.clause))):
-            rest = [k for k in kept if k is not ch]
-            if errors(rest) <= base + 1e-9:
-                kept = rest
-        return kept, len(program) - len(kept)
+        kept = prune(matrix, labels, cost, list(range(len(program))), lambda j: (program[j].positives, simplicity(program[j].clause)))
+        return [program[j] for j in kept], len(program) - len(kept)
 
     def coverage_of(self, clauses: Sequence[Clause]) -> list[np.ndarray]:
         """Coverage on every world: known for candidates, grounded (one call) for the others."""
