@@ -12,7 +12,7 @@ from typing import Sequence
 
 import numpy as np
 
-from hilp.logic.grounding import ground_clauses
+from hilp.logic.grounding import ground_heads, world_facts
 from hilp.logic.terms import Clause
 
 from .examples import Task
@@ -29,6 +29,7 @@ class Examples:
         self.world: list[int] = []
         self.label: list[int] = []
         self._registered = 0
+        self._facts: dict[tuple[int, int], str] = {}  # (first, stop) -> world_facts of that range
         self.sync()
 
     def sync(self) -> None:
@@ -66,16 +67,30 @@ class Examples:
     def positive_ids(self) -> np.ndarray:
         return np.flatnonzero(self.labels() == 1)
 
+    def facts(self, chunk: np.ndarray) -> str:
+        """The grounding program's facts of these worlds (:func:`~hilp.logic.grounding.world_facts`),
+        numbered from 0 in chunk order; kept for a whole aligned chunk (``CHUNK`` worlds from a
+        multiple of it), which every coverage update of a learner grounds again (a task's worlds
+        never change once added). Other chunks, the last partial one of a growing task among
+        them, are written each time."""
+        first, stop = int(chunk[0]), int(chunk[-1]) + 1
+        if len(chunk) != CHUNK or first % CHUNK or stop - first != CHUNK or not (np.diff(chunk) == 1).all():
+            return world_facts([self.task.worlds[w] for w in chunk])
+        text = self._facts.get((first, stop))
+        if text is None:
+            text = self._facts[(first, stop)] = world_facts(self.task.worlds[first:stop])
+        return text
 
-_JOB: tuple = ()  # (clauses, worlds) of the cover call being run by forked workers
+
+_JOB: tuple = ()  # (clauses, facts text per chunk) of the cover call being run by forked workers
 
 
-def _ground(chunk: np.ndarray) -> tuple[list, list[np.ndarray]]:
-    """(atoms, per clause the sorted world*len(atoms)+head keys) of one chunk of worlds."""
-    clauses, worlds = _JOB
-    g = ground_clauses(clauses, [worlds[w] for w in chunk], heads_only=True)
-    n_atoms = max(len(g.atoms), 1)
-    return g.atoms, [np.unique(cg.world * n_atoms + cg.head) for cg in g.clauses]
+def _ground(k: int) -> tuple[list, list[np.ndarray]]:
+    """(head atoms, per clause the sorted world*len(atoms)+head keys) of the k-th chunk of worlds."""
+    clauses, texts = _JOB
+    atoms, groundings = ground_heads(clauses, texts[k])
+    n_atoms = max(len(atoms), 1)
+    return atoms, [cg.world * n_atoms + cg.head for cg in groundings]
 
 
 def _chunks(worlds: Sequence[int]) -> list[np.ndarray]:
@@ -94,16 +109,15 @@ def cover(examples: Examples, clauses: Sequence[Clause], worlds: Sequence[int], 
     out: list[list[np.ndarray]] = [[] for _ in clauses]
     if not clauses or len(worlds) == 0:
         return [np.zeros(0, dtype=np.int64) for _ in clauses]
-    task = examples.task
     chunks = _chunks(worlds)
     parallel = workers > 1 and len(chunks) > 1 and "fork" in mp.get_all_start_methods()
-    _JOB = (list(clauses), task.worlds)
+    _JOB = (list(clauses), [examples.facts(chunk) for chunk in chunks])
     try:
         if parallel:
             with mp.get_context("fork").Pool(min(workers, len(chunks))) as pool:
-                results = pool.map(_ground, chunks)
+                results = pool.map(_ground, range(len(chunks)))
         else:
-            results = map(_ground, chunks)
+            results = map(_ground, range(len(chunks)))
         for chunk, (atoms, keys) in zip(chunks, results):
             n_atoms = max(len(atoms), 1)
             every = np.unique(np.concatenate(keys)) if keys else np.zeros(0, dtype=np.int64)

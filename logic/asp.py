@@ -1,7 +1,8 @@
 """The one place where hilp calls clingo's solving API (``clingo.Control``) and reads its symbols.
 
 Parsing rule files with ``clingo.ast`` lives in :mod:`hilp.logic.parse`; everything that grounds
-and solves goes through :func:`solve`. Symbols are copied out of the model inside the callback.
+and solves goes through :func:`solve` (or :func:`solve_arguments`, which reads a large model's
+symbols as clingo's own values). Symbols are copied out of the model inside the callback.
 """
 
 from __future__ import annotations
@@ -11,6 +12,12 @@ import logging
 from typing import Iterable, Sequence
 
 import clingo
+
+try:  # clingo's C API through its cffi module: a model's symbols read without a Python object each
+    from clingo._internal import _ffi, _lib
+    from clingo.symbol import Symbol as _Symbol
+except ImportError:  # pragma: no cover - every clingo 5.7/5.8 wheel has them; the public path is tested
+    _ffi = _lib = _Symbol = None
 
 from .errors import InputError, Where
 from .terms import Atom, Const, Term
@@ -96,17 +103,7 @@ def solve(
     atoms and terms the program's ``#show`` statements select. ``scripts`` enables clingo's Python
     scripting: only for rule files the user allowed to run code.
     """
-    if scripts:
-        _enable_python()
-    logger = _Logger()
-    ctl = clingo.Control(["--warn=none"], logger=logger, message_limit=5)
-    try:
-        for part, text in sources:
-            ctl.add(part, [], text)
-        ctl.ground([(p, []) for p in parts])
-    except RuntimeError as err:
-        detail = "; ".join(logger.errors) or str(err).split("error:", 1)[-1].strip() or "clingo could not ground the program"
-        raise InputError(origin, detail) from None
+    ctl = _grounded(sources, parts, origin, scripts)
     symbols: list[clingo.Symbol] = []
     found = []
 
@@ -119,6 +116,84 @@ def solve(
     if none_if_unsat and not found:
         return None
     return symbols
+
+
+def _grounded(sources: Sequence[tuple[str, str]], parts: Iterable[str], origin: str, scripts: bool = False) -> clingo.Control:
+    if scripts:
+        _enable_python()
+    logger = _Logger()
+    ctl = clingo.Control(["--warn=none"], logger=logger, message_limit=5)
+    try:
+        for part, text in sources:
+            ctl.add(part, [], text)
+        ctl.ground([(p, []) for p in parts])
+    except RuntimeError as err:
+        detail = "; ".join(logger.errors) or str(err).split("error:", 1)[-1].strip() or "clingo could not ground the program"
+        raise InputError(origin, detail) from None
+    return ctl
+
+
+def solve_arguments(sources: Sequence[tuple[str, str]], parts: Iterable[str], arity: int, *, origin: str = "<program>", fast: bool = True) -> list[list]:
+    """Ground and solve like :func:`solve`; the arguments of the first model's shown symbols, as
+    ``arity`` columns of *handles* (column ``k``, row ``i``: argument ``k`` of shown symbol ``i``).
+
+    Every shown symbol must be a function of ``arity`` arguments. A handle is clingo's own value of
+    the symbol (an int, read through clingo's C API: a large model costs no Python object per
+    symbol) or, with ``fast`` off or where that API is missing, a ``clingo.Symbol``;
+    :func:`handle_number` and :func:`handle_atom` read either. Equal symbols have equal handles.
+    An unsatisfiable program gives empty columns.
+    """
+    ctl = _grounded(sources, parts, origin)
+    columns: list[list] = [[] for _ in range(arity)]
+
+    def read_public(model: clingo.Model) -> bool:
+        for sym in model.symbols(shown=True):
+            args = sym.arguments
+            if len(args) != arity:
+                raise ValueError(f"shown symbol {sym} has not {arity} arguments")
+            for col, a in zip(columns, args):
+                col.append(a)
+        return False
+
+    def read_fast(model: clingo.Model) -> bool:
+        rep, shown = model._rep, _lib.clingo_show_type_shown
+        size = _ffi.new("size_t*")
+        _check(_lib.clingo_model_symbols_size(rep, shown, size))
+        n = size[0]
+        symbols = _ffi.new("clingo_symbol_t[]", max(n, 1))
+        _check(_lib.clingo_model_symbols(rep, shown, symbols, n))
+        args, count, arguments = _ffi.new("clingo_symbol_t**"), _ffi.new("size_t*"), _lib.clingo_symbol_arguments
+        appends = [col.append for col in columns]
+        for i in range(n):
+            _check(arguments(symbols[i], args, count))
+            if count[0] != arity:
+                raise ValueError(f"shown symbol {_Symbol(symbols[i])} has not {arity} arguments")
+            row = args[0]
+            for k, append in enumerate(appends):
+                append(row[k])
+        return False
+
+    ctl.solve(on_model=read_fast if fast and _lib is not None else read_public)
+    return columns
+
+
+def _check(ok: bool) -> None:
+    if not ok:
+        raise RuntimeError(_ffi.string(_lib.clingo_error_message()).decode() if _lib.clingo_error_message() else "clingo error")
+
+
+def handle_number(h) -> int:
+    """The integer a handle of :func:`solve_arguments` stands for."""
+    if isinstance(h, int):
+        p = _ffi.new("int*")
+        _check(_lib.clingo_symbol_number(h, p))
+        return p[0]
+    return h.number
+
+
+def handle_atom(h) -> Atom:
+    """The hilp atom a handle of :func:`solve_arguments` stands for."""
+    return symbol_to_atom(_Symbol(h) if isinstance(h, int) else h)
 
 
 def solve_atoms(sources: Sequence[tuple[str, str]], parts: Iterable[str], **kwargs) -> list[Atom]:

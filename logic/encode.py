@@ -2,8 +2,10 @@
 
 - :func:`facts` — a set of ground atoms as facts.
 - :func:`tagged` — a program rewritten to run many worlds at once: each atom ``a`` of world ``W``
-  becomes ``T(W,a)``, so one grounding answers every world (batched simulation, the learner's
-  grounding).
+  becomes ``T(W,a)``, so one grounding answers every world (batched simulation).
+- :func:`flat_atom` — the same for the learner's grounding, one predicate per predicate:
+  ``p(X,Y)`` of world ``W`` becomes ``ex_p(W,X,Y)``, so clingo indexes each predicate apart instead
+  of matching every atom of a world against every body literal.
 """
 
 from __future__ import annotations
@@ -37,6 +39,22 @@ def tagged_facts(tag: str, world: int, atoms: Iterable[Atom], declare: bool = Tr
     """``tag(world,a).`` for each atom, and ``world(world).`` unless ``declare`` is off."""
     text = "".join(f"{tag}({world},{a}).\n" for a in atoms)
     return text + f"{WORLD}({world}).\n" if declare else text
+
+
+def flat_atom(prefix: str, world, a: Atom) -> Atom:
+    """``p(X,Y)`` of ``world`` as ``<prefix>p(world,X,Y)`` (``p`` as ``<prefix>p(world)``)."""
+    w = world if isinstance(world, (Var, Const)) else Const(world)
+    return Atom(prefix + a.pred, (w,) + a.args)
+
+
+def flat_facts(prefix: str, world: int, atoms: Iterable[Atom]) -> str:
+    """:func:`flat_atom` of each atom as a fact, and ``world(world).`` (from the atoms' text: the
+    predicate name holds no parenthesis, so the first one opens the arguments)."""
+    lines = []
+    for a in atoms:
+        text = str(a)
+        lines.append(f"{prefix}{text.replace('(', f'({world},', 1)}.\n" if a.args else f"{prefix}{text}({world}).\n")
+    return "".join(lines) + f"{WORLD}({world}).\n"
 
 
 def shared_chunk(target: str, link: str, chunk: str) -> str:

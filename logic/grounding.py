@@ -1,15 +1,23 @@
 """Grounding candidate clauses over many worlds at once, for the learner.
 
 All candidates and all worlds (each a set of facts: one transition's part input) go into **one**
-clingo grounding, each candidate ``i`` rewritten as
+clingo grounding, each fact ``p(a,b)`` of world ``w`` as ``ex_p(w,a,b)`` and each candidate ``i``
+rewritten as
 
-    inst(i, W, Head, (B1,...,Bn)) :- world(W), ex(W,B1), ..., ex(W,Bn), comparisons.
+    inst(i, W, Head, (B1,...,Bn)) :- world(W), ex_b1(W,...), ..., ex_bn(W,...), comparisons.
 
 so clingo returns exactly the substitutions whose body atoms are true in some world — no dense
-(atoms × constants^vars) tensors. Out come flat integer arrays over one atom vocabulary shared by
-all worlds, ready to be turned into index tensors. Each world's facts are read in text order, so
-the vocabulary, the program handed to clingo and every index do not depend on set iteration order
-(Python's hash seed).
+(atoms × constants^vars) tensors. One predicate per predicate (not one ``ex(W,Atom)``) lets clingo
+index each apart: a body literal is matched against the world's atoms of its predicate only.
+
+- :func:`ground_clauses` — every instance: flat integer arrays over one atom vocabulary shared by
+  all worlds, ready to be turned into index tensors.
+- :func:`ground_heads` — only the distinct (world, head) pairs each clause derives, over worlds
+  rendered once by :func:`world_facts` (the learner grounds the same worlds for every new batch of
+  candidates); the model is read as clingo's own values (:func:`hilp.logic.asp.solve_arguments`).
+
+Each world's facts are written in text order, so the program handed to clingo, the vocabulary and
+every index do not depend on set iteration order (Python's hash seed).
 """
 
 from __future__ import annotations
@@ -44,17 +52,22 @@ class Grounding:
     clauses: list  # per clause: ClauseGrounding
 
 
-def ground_clauses(clauses: Sequence[Clause], worlds: Sequence[Iterable[Atom]], *, chain: bool = False, heads_only: bool = False) -> Grounding:
+PREFIX = "ex_"  # p(...) of a world W is ex_p(W,...) in the grounding program
+
+
+def world_facts(worlds: Sequence[Iterable[Atom]]) -> str:
+    """The worlds as facts of a grounding program: ``p(a,b)`` of the ``w``-th world as
+    ``ex_p(w,a,b)``, and ``world(w)``; each world's facts in text order (not set order)."""
+    return "".join(encode.flat_facts(PREFIX, w, sorted(world, key=str)) for w, world in enumerate(worlds))
+
+
+def ground_clauses(clauses: Sequence[Clause], worlds: Sequence[Iterable[Atom]], *, chain: bool = False) -> Grounding:
     """Instances of every clause in every world, from one clingo grounding.
 
     With ``chain``, derived heads count as possibly true for other clauses' bodies (the supported
-    atoms of several deduction steps); otherwise bodies match the worlds' facts only. With
-    ``heads_only``, only the distinct (world, head) pairs each clause derives come back (bodies of
-    length 0): what a learner over crisp facts needs, and far fewer symbols to read back.
+    atoms of several deduction steps); otherwise bodies match the worlds' facts only.
     """
-    for c in clauses:
-        if any(isinstance(b, Literal) and not b.positive for b in c.body):
-            raise HilpError(f"the learner grounds positive bodies only: {c}")
+    _positive_bodies(clauses)
     atoms: list[Atom] = []
     index: dict[Atom, int] = {}
     by_text: dict[str, int] = {}
@@ -67,15 +80,10 @@ def ground_clauses(clauses: Sequence[Clause], worlds: Sequence[Iterable[Atom]], 
             by_text[str(a)] = i
         return i
 
-    facts: list[np.ndarray] = []
-    chunks: list[str] = []
-    for w, world in enumerate(worlds):
-        world = sorted(world, key=str)  # not set order: that changes with the hash seed
-        facts.append(np.fromiter((intern(a) for a in world), dtype=np.int64, count=len(world)))
-        chunks.append(encode.tagged_facts("ex", w, world))
-    chunks.append(_instance_rules(clauses, chain, heads_only))
-
-    symbols = asp.solve([("base", "".join(chunks))], ["base"], origin="<candidates>", shown=True)
+    worlds = [sorted(world, key=str) for world in worlds]
+    facts = [np.fromiter((intern(a) for a in world), dtype=np.int64, count=len(world)) for world in worlds]
+    program = [("base", world_facts(worlds) + _instance_rules(clauses, chain))]
+    symbols = asp.solve(program, ["base"], origin="<candidates>", shown=True)
     rows: list[list[tuple]] = [[] for _ in clauses]
     cache: dict = {}
 
@@ -89,16 +97,14 @@ def ground_clauses(clauses: Sequence[Clause], worlds: Sequence[Iterable[Atom]], 
             cache[sym] = i
         return i
 
-    if heads_only:
-        _read_heads(symbols, rows, by_text, intern)
-    for sym in symbols if not heads_only else ():
+    for sym in symbols:
         if sym.name != "inst":
             continue
         cid, world, head, body = sym.arguments
         rows[cid.number].append((world.number, lookup(head), tuple(lookup(b) for b in body.arguments)))
     out = []
     for c, r in zip(clauses, rows):
-        k = 0 if heads_only else sum(1 for b in c.body if isinstance(b, Literal))
+        k = sum(1 for b in c.body if isinstance(b, Literal))
         r.sort()
         out.append(
             ClauseGrounding(
@@ -110,17 +116,47 @@ def ground_clauses(clauses: Sequence[Clause], worlds: Sequence[Iterable[Atom]], 
     return Grounding(atoms, index, facts, out)
 
 
-def _read_heads(symbols, rows: list, by_text: dict, intern) -> None:
-    """``hd(I,W,Head)`` symbols into rows, read from their text (one call into clingo per symbol)."""
-    for sym in symbols:
-        text = str(sym)
-        if not text.startswith("hd("):
-            continue
-        cid, world, head = text[3:-1].split(",", 2)
-        i = by_text.get(head)
+def ground_heads(clauses: Sequence[Clause], facts: str, *, fast: bool = True) -> tuple[list[Atom], list[ClauseGrounding]]:
+    """(head vocabulary, per clause its distinct (world, head) pairs sorted, bodies of length 0)
+    of ``clauses`` over the worlds of ``facts`` (:func:`world_facts`; worlds numbered as there).
+
+    What a learner over crisp facts needs, and far fewer symbols to read back than every
+    instance. Each distinct number and head is converted once, not once per symbol; ``fast`` off
+    reads the model through clingo's public Python API instead (the same result).
+    """
+    _positive_bodies(clauses)
+    program = [("base", facts + _instance_rules(clauses, False, heads_only=True))]
+    cids, worlds, heads = asp.solve_arguments(program, ["base"], 3, origin="<candidates>", fast=fast)
+    numbers: dict = {}
+    found: dict = {}
+    atoms: list[Atom] = []
+
+    def number(h) -> int:
+        v = numbers.get(h)
+        if v is None:
+            v = numbers[h] = asp.handle_number(h)
+        return v
+
+    def atom(h) -> int:
+        i = found.get(h)
         if i is None:
-            i = intern(asp.parse_atom(head))
-        rows[int(cid)].append((int(world), i, ()))
+            i = found[h] = len(atoms)
+            atoms.append(asp.handle_atom(h))
+        return i
+
+    cid = np.fromiter(map(number, cids), dtype=np.int64, count=len(cids))
+    world = np.fromiter(map(number, worlds), dtype=np.int64, count=len(worlds))
+    head = np.fromiter(map(atom, heads), dtype=np.int64, count=len(heads))
+    order = np.lexsort((head, world, cid))
+    cid, world, head = cid[order], world[order], head[order]
+    bounds = np.searchsorted(cid, np.arange(len(clauses) + 1))
+    return atoms, [ClauseGrounding(world[a:b], head[a:b], np.zeros((b - a, 0), dtype=np.int64)) for a, b in zip(bounds[:-1], bounds[1:])]
+
+
+def _positive_bodies(clauses: Sequence[Clause]) -> None:
+    for c in clauses:
+        if any(isinstance(b, Literal) and not b.positive for b in c.body):
+            raise HilpError(f"the learner grounds positive bodies only: {c}")
 
 
 def _instance_rules(clauses: Sequence[Clause], chain: bool, heads_only: bool = False) -> str:
@@ -129,12 +165,14 @@ def _instance_rules(clauses: Sequence[Clause], chain: bool, heads_only: bool = F
     for i, c in enumerate(clauses):
         body_atoms = [b.atom for b in c.body if isinstance(b, Literal)]
         body: list = [Literal(Atom(encode.WORLD, (w,)))]
-        body += [Literal(encode.tag_atom("ex", w, a)) for a in body_atoms]
+        body += [Literal(encode.flat_atom(PREFIX, w, a)) for a in body_atoms]
         body += [b for b in c.body if isinstance(b, Comparison)]
         head = Atom("hd", (Const(i), w, c.head)) if heads_only else Atom("inst", (Const(i), w, c.head, Atom("", tuple(body_atoms))))
         lines.append(str(Clause(head, tuple(body))))
-    if chain:
-        lines.append(str(Clause(encode.tag_atom("ex", w, Var("H")), (Literal(Atom("inst", (Var("I"), w, Var("H"), Var("B")))),))))
+    if chain:  # a derived head is one more fact of its world: ex_p(W,V1,...) :- inst(I,W,p(V1,...),B).
+        for pred, arity in sorted({(c.head.pred, len(c.head.args)) for c in clauses}):
+            head = encode.pattern(pred, arity)
+            lines.append(str(Clause(encode.flat_atom(PREFIX, w, head), (Literal(Atom("inst", (Var("I"), w, head, Var("B")))),))))
     if heads_only:
         assert not chain, "heads_only reads no bodies, so derived heads cannot chain"
         return "\n".join(lines) + "\n#show hd/3.\n"

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from hilp.logic import contract
 from hilp.logic.asp import parse_atom
-from hilp.logic.grounding import ground_clauses
+from hilp.logic.grounding import ground_clauses, ground_heads, world_facts
 from hilp.logic.refinement import PRECONDITION, Refiner
 from hilp.logic.terms import Comparison, Const, Literal, Var, substitute
 
@@ -50,14 +50,17 @@ def random_world(rng, sig):
     return contract.precondition_facts(state, parse_atom(f"reach_room({rng.randint(1, n)})"), sig)
 
 
+def random_case(rng, sig, n_worlds):
+    """12 safe precondition clauses of up to three body items, and ``n_worlds`` random worlds."""
+    r = Refiner(sig, PRECONDITION, max_body=3)
+    pool = [c for c in r.descendants(r.roots()[0], 2) if c.is_safe()]
+    return rng.sample(pool, 12), [random_world(rng, sig) for _ in range(n_worlds)]
+
+
 @settings(max_examples=15, deadline=None)
 @given(st.integers(0, 10**6))
 def test_grounding_matches_brute_force(room_sig, seed):
-    rng = random.Random(seed)
-    r = Refiner(room_sig, PRECONDITION, max_body=3)
-    pool = [c for c in r.descendants(r.roots()[0], 2) if c.is_safe()]
-    clauses = rng.sample(pool, 12)
-    worlds = [random_world(rng, room_sig) for _ in range(4)]
+    clauses, worlds = random_case(random.Random(seed), room_sig, 4)
     g = ground_clauses(clauses, worlds)
     for c, cg in zip(clauses, g.clauses):
         for w, world in enumerate(worlds):
@@ -82,3 +85,28 @@ def test_chain_lets_derived_heads_feed_other_bodies(room_sig):
     assert len(plain.clauses[0]) == 2 and len(plain.clauses[1]) == 0
     chained = ground_clauses([a, b], [world], chain=True)
     assert [str(chained.atoms[h]) for h in chained.clauses[1].head] == ["r(1)"]
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.integers(0, 10**6))
+def test_heads_are_the_distinct_heads_of_the_instances(room_sig, seed):
+    """ground_heads, read fast (clingo's own values) and through the public API, gives each
+    clause's distinct (world, head) pairs of ground_clauses, sorted."""
+    clauses, worlds = random_case(random.Random(seed), room_sig, 5)
+    g = ground_clauses(clauses, worlds)
+    text = world_facts(worlds)
+    fast_atoms, fast = ground_heads(clauses, text)
+    slow_atoms, slow = ground_heads(clauses, text, fast=False)
+    assert fast_atoms == slow_atoms
+    for cg, f, s_ in zip(g.clauses, fast, slow):
+        want = sorted({(int(w), g.atoms[h]) for w, h in zip(cg.world, cg.head)}, key=lambda x: (x[0], str(x[1])))
+        for got in (f, s_):
+            pairs = [(int(w), fast_atoms[h]) for w, h in zip(got.world, got.head)]
+            assert sorted(pairs, key=lambda x: (x[0], str(x[1]))) == want
+            assert pairs == sorted(set(pairs), key=lambda x: (x[0], fast_atoms.index(x[1])))
+            assert got.body.shape == (len(pairs), 0)
+
+
+def test_world_facts_name_each_predicate_apart():
+    world = [parse_atom("connect(1,2)"), parse_atom("visited_black"), parse_atom('note("a(b")')]
+    assert world_facts([world]) == 'ex_connect(0,1,2).\nex_note(0,"a(b").\nex_visited_black(0).\nworld(0).\n'
