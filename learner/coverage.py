@@ -7,12 +7,12 @@ stable integer ids as they are met; a clause's coverage is the sorted array of t
 
 from __future__ import annotations
 
-import multiprocessing as mp
 from typing import Sequence
 
 import numpy as np
 
 from hilp.logic.grounding import ground_heads, world_facts
+from hilp.logic.workers import pool
 from hilp.logic.terms import Clause
 
 from .examples import Task
@@ -82,13 +82,9 @@ class Examples:
         return text
 
 
-_JOB: tuple = ()  # (clauses, facts text per chunk) of the cover call being run by forked workers
-
-
-def _ground(k: int) -> tuple[list, list[np.ndarray]]:
-    """(head atoms, per clause the sorted world*len(atoms)+head keys) of the k-th chunk of worlds."""
-    clauses, texts = _JOB
-    atoms, groundings = ground_heads(clauses, texts[k])
+def _keys(result: tuple) -> tuple[list, list[np.ndarray]]:
+    """(head atoms, per clause the sorted world*len(atoms)+head keys) of one ground_heads result."""
+    atoms, groundings = result
     n_atoms = max(len(atoms), 1)
     return atoms, [cg.world * n_atoms + cg.head for cg in groundings]
 
@@ -102,33 +98,30 @@ def cover(examples: Examples, clauses: Sequence[Clause], worlds: Sequence[int], 
     """Per clause, the sorted ids of the examples it derives in the given worlds of the task.
 
     The worlds are grounded in chunks of ``CHUNK``; with ``workers`` > 1 and more than one chunk,
-    that many forked processes ground chunks at once. The parent numbers the examples chunk by
-    chunk either way, so the ids do not depend on ``workers``.
+    that many worker processes (:mod:`hilp.logic.workers`) ground chunks at once while this one
+    numbers the examples of those done, chunk by chunk in order either way, so the ids do not
+    depend on ``workers``.
     """
-    global _JOB
     out: list[list[np.ndarray]] = [[] for _ in clauses]
     if not clauses or len(worlds) == 0:
         return [np.zeros(0, dtype=np.int64) for _ in clauses]
     chunks = _chunks(worlds)
-    parallel = workers > 1 and len(chunks) > 1 and "fork" in mp.get_all_start_methods()
-    _JOB = (list(clauses), [examples.facts(chunk) for chunk in chunks])
-    try:
-        if parallel:
-            with mp.get_context("fork").Pool(min(workers, len(chunks))) as pool:
-                results = pool.map(_ground, range(len(chunks)))
-        else:
-            results = map(_ground, range(len(chunks)))
-        for chunk, (atoms, keys) in zip(chunks, results):
-            n_atoms = max(len(atoms), 1)
-            every = np.unique(np.concatenate(keys)) if keys else np.zeros(0, dtype=np.int64)
-            ids = np.fromiter(
-                (examples.lookup(int(chunk[k // n_atoms]), atoms[k % n_atoms]) for k in every.tolist()),
-                dtype=np.int64,
-                count=len(every),
-            )
-            for i, k in enumerate(keys):
-                found = ids[np.searchsorted(every, k)]
-                out[i].append(found[found >= 0])
-    finally:
-        _JOB = ()
+    clauses = list(clauses)
+    jobs = ((clauses, examples.facts(chunk)) for chunk in chunks)
+    if workers > 1 and len(chunks) > 1:
+        results = pool(workers).map(list(jobs))
+    else:
+        results = (ground_heads(*job) for job in jobs)
+    for chunk, result in zip(chunks, results):
+        atoms, keys = _keys(result)
+        n_atoms = max(len(atoms), 1)
+        every = np.unique(np.concatenate(keys)) if keys else np.zeros(0, dtype=np.int64)
+        ids = np.fromiter(
+            (examples.lookup(int(chunk[k // n_atoms]), atoms[k % n_atoms]) for k in every.tolist()),
+            dtype=np.int64,
+            count=len(every),
+        )
+        for i, k in enumerate(keys):
+            found = ids[np.searchsorted(every, k)]
+            out[i].append(found[found >= 0])
     return [np.unique(np.concatenate(parts)) for parts in out]

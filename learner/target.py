@@ -48,7 +48,7 @@ class Settings:
     # this, one such failure buys a clause an extra literal that excludes it. 0 (`hilp induce`):
     # only items that change nothing are dropped. The ilp agent's rule model uses 0.05.
     tolerance: float = 0.0
-    # Processes that ground coverage chunks at once (forked); `hilp induce` uses every core.
+    # Processes that ground coverage chunks at once (hilp.logic.workers); `hilp induce` uses every core.
     workers: int = 1
     search: SearchSettings = SearchSettings()
     train: TrainSettings = TrainSettings()
