@@ -21,7 +21,7 @@ from hilp.logic.refinement import PRECONDITION, Refiner, head_target
 from hilp.logic.signature import Signature
 from hilp.logic.terms import Atom, Clause, Literal, Var, variables_of
 
-from .candidates import SearchSettings, search
+from .candidates import SearchSettings, precision, search
 from .coverage import Examples, cover
 from .examples import Task
 from .extract import Chosen, crisp_errors, distinct_columns, extract, greedy, prune, simplicity
@@ -319,6 +319,40 @@ class TaskLearner:
                 seen.setdefault(str(g), g)
         return [seen[k] for k in sorted(seen)]
 
+    def swap(self, wrong: Sequence[Clause]) -> int:
+        """Add the clauses one body item away from a clause that derives negatives — one item
+        dropped (:meth:`generalisations`), another added (a refinement) — that are more precise
+        than it on a search sample; returns how many are new.
+
+        Search refines only the most precise clauses of each level, and a clause at ``max_body``
+        cannot be refined at all: ``p(X,Y), a, b`` reached where ``p(X,Y), c, b`` is right leaves
+        the right one out of reach from it (robot navigation under noise: ``visited_grey,
+        visited_red`` in place of ``is_yellow(Y), visited_red``).
+        """
+        self.examples.sync()
+        where = self.sample()
+        labels, weights = self.examples.labels(), self.examples.weights()
+        seen = set(self.pool)
+        pairs = []  # (clause, the wrong clause it swaps an item of)
+        for c in wrong:
+            for g in self.generalisations(c):
+                for r in self.refine(g):
+                    key = str(r)
+                    if key not in seen and r.is_safe() and self._keeps_root(r):
+                        seen.add(key)
+                        pairs.append((r, c))
+        if not pairs:
+            return 0
+        ids = cover(self.examples, [c for c in wrong] + [r for r, _ in pairs], where, self.settings.workers)
+        labels, weights = self.examples.labels(), self.examples.weights()
+
+        def counts(i: np.ndarray) -> tuple[float, float]:
+            return float(weights[i][labels[i] == 1].sum()), float(weights[i][labels[i] == 0].sum())
+
+        base = {str(c): precision(*counts(i)) for c, i in zip(wrong, ids)}
+        better = [r for (r, c), i in zip(pairs, ids[len(wrong):]) if counts(i)[0] > 0 and precision(*counts(i)) > base[str(c)]]
+        return self.add(better)
+
     def _keeps_root(self, c: Clause) -> bool:
         preds = {a.pred for a in c.body_atoms()}
         root = "cur_act" if self.task.target.part == PRECONDITION else self.refiner.signature.subgoal.name
@@ -355,7 +389,7 @@ class TaskLearner:
             if len(missed):
                 new += self.grow(self.roots, focus=missed)
             if wrong:
-                new += self.grow(wrong, all_children=2)
+                new += self.grow(wrong, all_children=2) + self.swap(wrong)
             new += self.add([g for ch in self.program for g in self.generalisations(ch.clause)])
             if not new:
                 break
