@@ -29,7 +29,7 @@ class Examples:
         self.world: list[int] = []
         self.label: list[int] = []
         self._registered = 0
-        self._facts: dict[tuple[int, int], str] = {}  # (first, stop) -> world_facts of that range
+        self._facts: dict[int, tuple[int, str]] = {}  # first -> (stop, world_facts of first:stop)
         self.sync()
 
     def sync(self) -> None:
@@ -69,17 +69,17 @@ class Examples:
 
     def facts(self, chunk: np.ndarray) -> str:
         """The grounding program's facts of these worlds (:func:`~hilp.logic.grounding.world_facts`),
-        numbered from 0 in chunk order; kept for a whole aligned chunk (``CHUNK`` worlds from a
-        multiple of it), which every coverage update of a learner grounds again (a task's worlds
-        never change once added). Other chunks, the last partial one of a growing task among
-        them, are written each time."""
+        numbered from 0 in chunk order; kept for a contiguous range that starts a chunk (at a
+        multiple of ``CHUNK``), which every coverage update of a learner grounds again (a task's
+        worlds never change once added), one range per start: the last, partial chunk of a
+        growing task replaces its shorter text."""
         first, stop = int(chunk[0]), int(chunk[-1]) + 1
-        if len(chunk) != CHUNK or first % CHUNK or stop - first != CHUNK or not (np.diff(chunk) == 1).all():
+        if first % CHUNK or stop - first != len(chunk) or not (np.diff(chunk) == 1).all():
             return world_facts([self.task.worlds[w] for w in chunk])
-        text = self._facts.get((first, stop))
-        if text is None:
-            text = self._facts[(first, stop)] = world_facts(self.task.worlds[first:stop])
-        return text
+        kept = self._facts.get(first)
+        if kept is None or kept[0] != stop:
+            kept = self._facts[first] = (stop, world_facts(self.task.worlds[first:stop]))
+        return kept[1]
 
 
 def _keys(result: tuple) -> tuple[list, list[np.ndarray]]:
