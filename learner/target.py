@@ -385,6 +385,8 @@ class TaskLearner:
         program = self.fit()
         for r in range(self.settings.rounds):
             missed, wrong = self.unexplained()
+            if not len(missed) and not wrong and (self.held is None or not self.held_cost([ch.clause for ch in self.program])):
+                break  # no error on the training or held-out worlds: nothing for a round to mend
             new = 0
             if len(missed):
                 new += self.grow(self.roots, focus=missed)
