@@ -10,7 +10,7 @@ import pytest
 from hilp.cli import main
 from hilp.envs.robot_nav.env import RobotNavEnv
 from hilp.envs.robot_nav.layout import COLOURS, load_layout
-from hilp.envs.robot_nav.placement import BAND, place
+from hilp.envs.robot_nav.placement import BAND, place, solvable
 from hilp.logic.errors import InputError
 
 GOOD = {"arena": [10, 8], "circles": ["red", "blue", "yellow"], "after": {"yellow": ["red"]}}
@@ -107,3 +107,34 @@ def test_placements_keep_spacing_and_stay_clear_of_the_threshold(name):
         assert all(not (1 - BAND) * 300 <= n <= (1 + BAND) * 300 for n in p.steps.values())
         unconnected += len(p.steps) - len(p.connected(300))
     assert unconnected > 0  # the arena is big enough that some pairs are out of reach
+
+
+def test_solvable_follows_connect_and_the_ordering_constraints():
+    lay = load_layout("train")  # red 1, yellow 2 (after red), grey 3, black 4 (after grey)
+    full = {(a, b) for a in ("start", 1, 2, 3, 4) for b in (1, 2, 3, 4) if a != b}
+    assert solvable(lay, full)
+    assert not solvable(lay, {("start", 4)} | {(a, b) for a, b in full if a != "start"})  # only black first
+    assert not solvable(lay, {p for p in full if p not in {(1, 2), (3, 2), (4, 2)}} - {("start", 2)})  # yellow only from start
+    chain = {("start", 1), (1, 2), (2, 3), (3, 4)}
+    assert solvable(lay, chain) and not solvable(lay, chain - {(2, 3)})
+    assert not solvable(lay, {(b, a) for a, b in chain if a != "start"} | {("start", 2)})  # yellow first does not count
+
+
+@pytest.mark.parametrize("name", ["train", "test1", "test2"])
+def test_every_placement_can_be_solved(name):
+    lay = load_layout(name)
+    rng = np.random.default_rng(1)
+    for _ in range(25):
+        p = place(lay, rng, 300)
+        assert solvable(lay, set(p.connected(300)))
+
+
+def test_with_no_solvable_placement_the_first_clear_one_is_used_and_said(monkeypatch, caplog):
+    from hilp.envs.robot_nav import placement
+
+    monkeypatch.setattr(placement, "solvable", lambda layout, connected: False)
+    monkeypatch.setattr(placement, "_warned", set())
+    a = place(load_layout("train"), np.random.default_rng(0), 300)
+    b = place(load_layout("train"), np.random.default_rng(0), 300)
+    assert np.array_equal(a.centres, b.centres) and all(not (1 - BAND) * 300 <= n <= (1 + BAND) * 300 for n in a.steps.values())
+    assert [r.getMessage() for r in caplog.records] == ["layout 'train' with T_s = 300: no placement in 50 draws lets every colour be visited; episodes may be unsolvable"]
