@@ -47,7 +47,8 @@ class Pool:
     """``n`` grounding workers; :meth:`map` runs jobs on them, results in job order."""
 
     def __init__(self, n: int):
-        env = dict(os.environ, OMP_NUM_THREADS="1")
+        # the worker imports the hilp this process imported: its import path, first
+        env = dict(os.environ, OMP_NUM_THREADS="1", PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
         self.errors = [tempfile.TemporaryFile() for _ in range(n)]  # a pipe nobody reads could fill
         self.procs = [
             subprocess.Popen([sys.executable, "-m", "hilp.logic.workers"], stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=err, env=env)
