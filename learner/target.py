@@ -331,7 +331,6 @@ class TaskLearner:
         """
         self.examples.sync()
         where = self.sample()
-        labels, weights = self.examples.labels(), self.examples.weights()
         seen = set(self.pool)
         pairs = []  # (clause, the wrong clause it swaps an item of)
         for c in wrong:
