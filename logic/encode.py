@@ -35,12 +35,6 @@ def tag_atom(tag: str, world, a: Atom) -> Atom:
     return Atom(tag, (w, a))
 
 
-def tagged_facts(tag: str, world: int, atoms: Iterable[Atom], declare: bool = True) -> str:
-    """``tag(world,a).`` for each atom, and ``world(world).`` unless ``declare`` is off."""
-    text = "".join(f"{tag}({world},{a}).\n" for a in atoms)
-    return text + f"{WORLD}({world}).\n" if declare else text
-
-
 def flat_atom(prefix: str, world, a: Atom) -> Atom:
     """``p(X,Y)`` of ``world`` as ``<prefix>p(world,X,Y)`` (``p`` as ``<prefix>p(world)``)."""
     w = world if isinstance(world, (Var, Const)) else Const(world)
