@@ -205,7 +205,7 @@ class TaskLearner:
                 self.epochs += fits[0].epochs  # the restarts train side by side
                 if len(program(fits[0].weights)) < slots or slots >= min(n, 4 * self.settings.max_slots):
                     return [(program(f.weights), f.weights) for f in fits]
-                slots = min(2 * slots, n, 4 * self.settings.max_slots)  # every slot holds a clause: room for more
+                slots = min(2 * slots, n, 4 * self.settings.max_slots)  # every slot holds a clause: allow more
         if choose == "bottom":
             weights = np.zeros((slots, n + 1))
             weights[:, -1] = 1.0
@@ -325,9 +325,8 @@ class TaskLearner:
         than it on a search sample; returns how many are new.
 
         Search refines only the most precise clauses of each level, and a clause at ``max_body``
-        cannot be refined at all: ``p(X,Y), a, b`` reached where ``p(X,Y), c, b`` is right leaves
-        the right one out of reach from it (robot navigation under noise: ``visited_grey,
-        visited_red`` in place of ``is_yellow(Y), visited_red``).
+        gets no literal added: ``p(X,Y), a, b`` reached where ``p(X,Y), c(Y), b`` is right leaves
+        the right one out of reach from it by refinement, one swap away.
         """
         self.examples.sync()
         where = self.sample()
