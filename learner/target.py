@@ -341,14 +341,18 @@ class TaskLearner:
                         pairs.append((r, c))
         if not pairs:
             return 0
-        ids = cover(self.examples, [c for c in wrong] + [r for r, _ in pairs], where, self.settings.workers)
+        ids = cover(self.examples, list(wrong) + [r for r, _ in pairs], where, self.settings.workers)
         labels, weights = self.examples.labels(), self.examples.weights()
 
         def counts(i: np.ndarray) -> tuple[float, float]:
             return float(weights[i][labels[i] == 1].sum()), float(weights[i][labels[i] == 0].sum())
 
         base = {str(c): precision(*counts(i)) for c, i in zip(wrong, ids)}
-        better = [r for (r, c), i in zip(pairs, ids[len(wrong):]) if counts(i)[0] > 0 and precision(*counts(i)) > base[str(c)]]
+        better = []
+        for (r, c), i in zip(pairs, ids[len(wrong):]):
+            p, n = counts(i)
+            if p > 0 and precision(p, n) > base[str(c)]:
+                better.append(r)
         return self.add(better)
 
     def _keeps_root(self, c: Clause) -> bool:
