@@ -11,13 +11,17 @@ from typing import Sequence
 
 import numpy as np
 
-from hilp.logic.grounding import ground_heads, world_facts
+from hilp.logic.grounding import WorldGrounder, ground_heads, world_facts
 from hilp.logic.workers import pool
 from hilp.logic.terms import Clause
 
 from .examples import Task
 
 CHUNK = 2000  # worlds per clingo grounding: bounds clingo's memory on long logs
+# A task of at most this many worlds keeps them grounded in one clingo session (WorldGrounder):
+# every coverage call then parses and grounds its candidates only, not the worlds' facts again.
+# Larger tasks are grounded chunk by chunk from text, in worker processes where there are several.
+KEEP = CHUNK
 
 
 class Examples:
@@ -30,6 +34,7 @@ class Examples:
         self.label: list[int] = []
         self._registered = 0
         self._facts: dict[int, tuple[int, str]] = {}  # first -> (stop, world_facts of first:stop)
+        self._grounder: WorldGrounder | None = None
         self.sync()
 
     def sync(self) -> None:
@@ -82,6 +87,20 @@ class Examples:
         return kept[1]
 
 
+    def grounder(self) -> WorldGrounder | None:
+        """The task's worlds grounded once (worlds numbered as in the task), brought up to date
+        with worlds added since; None for a task of more than ``KEEP`` worlds."""
+        t = self.task
+        if len(t) > KEEP:
+            self._grounder = None
+            return None
+        if self._grounder is None:
+            self._grounder = WorldGrounder()
+        if len(self._grounder) < len(t):
+            self._grounder.extend(t.worlds[len(self._grounder) :])
+        return self._grounder
+
+
 def _keys(result: tuple) -> tuple[list, list[np.ndarray]]:
     """(head atoms, per clause the sorted world*len(atoms)+head keys) of one ground_heads result."""
     atoms, groundings = result
@@ -97,7 +116,8 @@ def _chunks(worlds: Sequence[int]) -> list[np.ndarray]:
 def cover(examples: Examples, clauses: Sequence[Clause], worlds: Sequence[int], workers: int = 1) -> list[np.ndarray]:
     """Per clause, the sorted ids of the examples it derives in the given worlds of the task.
 
-    The worlds are grounded in chunks of ``CHUNK``; with ``workers`` > 1 and more than one chunk,
+    A task of at most ``KEEP`` worlds is grounded in its :meth:`Examples.grounder`. Larger ones
+    are grounded in chunks of ``CHUNK``; with ``workers`` > 1 and more than one chunk,
     that many worker processes (:mod:`hilp.logic.workers`) ground chunks at once while this one
     numbers the examples of those done, chunk by chunk in order either way, so the ids do not
     depend on ``workers``.
@@ -105,13 +125,20 @@ def cover(examples: Examples, clauses: Sequence[Clause], worlds: Sequence[int], 
     out: list[list[np.ndarray]] = [[] for _ in clauses]
     if not clauses or len(worlds) == 0:
         return [np.zeros(0, dtype=np.int64) for _ in clauses]
-    chunks = _chunks(worlds)
     clauses = list(clauses)
-    jobs = ((clauses, examples.facts(chunk)) for chunk in chunks)
-    if workers > 1 and len(chunks) > 1:
-        results = pool(workers).map(list(jobs))
+    grounder = examples.grounder()  # a task this small is one chunk: no worker would take it
+    if grounder is not None:
+        worlds = np.asarray(worlds, dtype=np.int64)
+        whole = len(worlds) == len(grounder) and (worlds == np.arange(len(grounder))).all()
+        chunks = [np.arange(len(grounder))]
+        results = iter([grounder.heads(clauses, None if whole else worlds.tolist())])
     else:
-        results = (ground_heads(*job) for job in jobs)
+        chunks = _chunks(worlds)
+        jobs = ((clauses, examples.facts(chunk)) for chunk in chunks)
+        if workers > 1 and len(chunks) > 1:
+            results = pool(workers).map(list(jobs))
+        else:
+            results = (ground_heads(*job) for job in jobs)
     for chunk, result in zip(chunks, results):
         atoms, keys = _keys(result)
         n_atoms = max(len(atoms), 1)

@@ -143,7 +143,58 @@ def solve_arguments(sources: Sequence[tuple[str, str]], parts: Iterable[str], ar
     :func:`handle_number` and :func:`handle_atom` read either. Equal symbols have equal handles.
     An unsatisfiable program gives empty columns.
     """
-    ctl = _grounded(sources, parts, origin)
+    return _read_arguments(_grounded(sources, parts, origin), arity, fast)
+
+
+class Session:
+    """A multi-shot clingo control: a base program grounded once, then queries, each a new
+    program part grounded over what is there and solved once (:meth:`query`).
+
+    A query's rules carry the external ``hilp_q<k>``, set true for its solve and released after
+    it, so a query derives nothing in any later one; its head predicates must be new to the
+    session (clingo refuses an atom defined in an earlier step). Released rules still hold a
+    little of clingo's memory, so an owner starts a new session after some queries.
+    """
+
+    def __init__(self, base: str, origin: str = "<program>"):
+        self.origin = origin
+        self.queries = 0
+        self._adds = 0
+        self._logger = _Logger()
+        self._ctl = clingo.Control(["--warn=none"], logger=self._logger, message_limit=5)
+        self.add(base)
+
+    def add(self, text: str) -> None:
+        """Ground more base facts or rules (seen by every later query)."""
+        self._adds += 1
+        self._ground(f"hilp_b{self._adds}", text)
+
+    def external(self) -> str:
+        """The name of the external the next query's rule bodies must hold."""
+        return f"hilp_q{self.queries}"
+
+    def query(self, text: str, arity: int, fast: bool = True) -> list[list]:
+        """Ground ``text`` (rules whose bodies hold :meth:`external`) and read the shown symbols of
+        the model as :func:`solve_arguments` does; the query's rules are released after it."""
+        on = clingo.Function(self.external())
+        self.queries += 1
+        self._ground(f"hilp_p{self.queries}", f"#external {on}.\n{text}")
+        self._ctl.assign_external(on, True)
+        try:
+            return _read_arguments(self._ctl, arity, fast)
+        finally:
+            self._ctl.release_external(on)
+
+    def _ground(self, part: str, text: str) -> None:
+        try:
+            self._ctl.add(part, [], text)
+            self._ctl.ground([(part, [])])
+        except RuntimeError as err:
+            detail = "; ".join(self._logger.errors) or str(err).split("error:", 1)[-1].strip() or "clingo could not ground the program"
+            raise InputError(self.origin, detail) from None
+
+
+def _read_arguments(ctl: clingo.Control, arity: int, fast: bool) -> list[list]:
     columns: list[list] = [[] for _ in range(arity)]
 
     def read_public(model: clingo.Model) -> bool:

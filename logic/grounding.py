@@ -55,10 +55,11 @@ class Grounding:
 PREFIX = "ex_"  # p(...) of a world W is ex_p(W,...) in the grounding program
 
 
-def world_facts(worlds: Sequence[Iterable[Atom]]) -> str:
+def world_facts(worlds: Sequence[Iterable[Atom]], first: int = 0) -> str:
     """The worlds as facts of a grounding program: ``p(a,b)`` of the ``w``-th world as
-    ``ex_p(w,a,b)``, and ``world(w)``; each world's facts in text order (not set order)."""
-    return "".join(encode.flat_facts(PREFIX, w, sorted(world, key=str)) for w, world in enumerate(worlds))
+    ``ex_p(w,a,b)``, and ``world(w)``, worlds numbered from ``first``; each world's facts in text
+    order (not set order)."""
+    return "".join(encode.flat_facts(PREFIX, w, sorted(world, key=str)) for w, world in enumerate(worlds, first))
 
 
 def ground_clauses(clauses: Sequence[Clause], worlds: Sequence[Iterable[Atom]], *, chain: bool = False) -> Grounding:
@@ -126,7 +127,53 @@ def ground_heads(clauses: Sequence[Clause], facts: str, *, fast: bool = True) ->
     """
     _positive_bodies(clauses)
     program = [("base", facts + _instance_rules(clauses, False, heads_only=True))]
-    cids, worlds, heads = asp.solve_arguments(program, ["base"], 3, origin="<candidates>", fast=fast)
+    return _heads(asp.solve_arguments(program, ["base"], 3, origin="<candidates>", fast=fast), len(clauses))
+
+
+class WorldGrounder:
+    """:func:`ground_heads` over worlds whose facts clingo reads and grounds once (an
+    :class:`hilp.logic.asp.Session`), for a learner that grounds new candidates over the same
+    worlds again and again: only the candidates are parsed and grounded per call.
+
+    Worlds are numbered 0, 1, ... as added (:meth:`extend`); :meth:`heads` grounds over all of them
+    or over a subset. After ``renew`` calls the session is started again from the facts (each
+    call leaves a little of clingo's memory behind).
+    """
+
+    def __init__(self, worlds: Sequence[Iterable[Atom]] = (), renew: int = 64):
+        self.renew = renew
+        self._facts: list[str] = []
+        self._session: asp.Session | None = None
+        self.extend(worlds)
+
+    def __len__(self) -> int:
+        return len(self._facts)
+
+    def extend(self, worlds: Sequence[Iterable[Atom]]) -> None:
+        text = [world_facts([w], len(self._facts) + i) for i, w in enumerate(worlds)]
+        self._facts.extend(text)
+        if self._session is not None and text:
+            self._session.add("".join(text))
+
+    def heads(self, clauses: Sequence[Clause], worlds: Sequence[int] | None = None, *, fast: bool = True) -> tuple[list[Atom], list[ClauseGrounding]]:
+        """What ``ground_heads(clauses, world_facts(those worlds, numbered as here))`` gives."""
+        _positive_bodies(clauses)
+        if self._session is None or self._session.queries >= self.renew:
+            self._session = asp.Session("".join(self._facts), origin="<candidates>")
+        session = self._session
+        on = session.external()
+        if worlds is None:
+            select, world = "", encode.WORLD
+        else:
+            world = f"hilp_sel{session.queries}"
+            select = "".join(f"{world}({int(w)}).\n" for w in worlds)
+        head = f"hd{session.queries}"
+        rules = select + _instance_rules(clauses, False, heads_only=True, world=world, head=head, extra=(Literal(Atom(on, ())),))
+        return _heads(session.query(rules, 3, fast=fast), len(clauses))
+
+
+def _heads(columns: list[list], n_clauses: int) -> tuple[list[Atom], list[ClauseGrounding]]:
+    cids, worlds, heads = columns
     numbers: dict = {}
     found: dict = {}
     atoms: list[Atom] = []
@@ -149,7 +196,7 @@ def ground_heads(clauses: Sequence[Clause], facts: str, *, fast: bool = True) ->
     head = np.fromiter(map(atom, heads), dtype=np.int64, count=len(heads))
     order = np.lexsort((head, world, cid))
     cid, world, head = cid[order], world[order], head[order]
-    bounds = np.searchsorted(cid, np.arange(len(clauses) + 1))
+    bounds = np.searchsorted(cid, np.arange(n_clauses + 1))
     return atoms, [ClauseGrounding(world[a:b], head[a:b], np.zeros((b - a, 0), dtype=np.int64)) for a, b in zip(bounds[:-1], bounds[1:])]
 
 
@@ -159,21 +206,21 @@ def _positive_bodies(clauses: Sequence[Clause]) -> None:
             raise HilpError(f"the learner grounds positive bodies only: {c}")
 
 
-def _instance_rules(clauses: Sequence[Clause], chain: bool, heads_only: bool = False) -> str:
+def _instance_rules(clauses: Sequence[Clause], chain: bool, heads_only: bool = False, *, world: str = encode.WORLD, head: str = "hd", extra: tuple = ()) -> str:
     w = encode.fresh_var(clauses)
     lines = []
     for i, c in enumerate(clauses):
         body_atoms = [b.atom for b in c.body if isinstance(b, Literal)]
-        body: list = [Literal(Atom(encode.WORLD, (w,)))]
+        body: list = [*extra, Literal(Atom(world, (w,)))]
         body += [Literal(encode.flat_atom(PREFIX, w, a)) for a in body_atoms]
         body += [b for b in c.body if isinstance(b, Comparison)]
-        head = Atom("hd", (Const(i), w, c.head)) if heads_only else Atom("inst", (Const(i), w, c.head, Atom("", tuple(body_atoms))))
-        lines.append(str(Clause(head, tuple(body))))
+        head_atom = Atom(head, (Const(i), w, c.head)) if heads_only else Atom("inst", (Const(i), w, c.head, Atom("", tuple(body_atoms))))
+        lines.append(str(Clause(head_atom, tuple(body))))
     if chain:  # a derived head is one more fact of its world: ex_p(W,V1,...) :- inst(I,W,p(V1,...),B).
         for pred, arity in sorted({(c.head.pred, len(c.head.args)) for c in clauses}):
-            head = encode.pattern(pred, arity)
-            lines.append(str(Clause(encode.flat_atom(PREFIX, w, head), (Literal(Atom("inst", (Var("I"), w, head, Var("B")))),))))
+            pattern = encode.pattern(pred, arity)
+            lines.append(str(Clause(encode.flat_atom(PREFIX, w, pattern), (Literal(Atom("inst", (Var("I"), w, pattern, Var("B")))),))))
     if heads_only:
         assert not chain, "heads_only reads no bodies, so derived heads cannot chain"
-        return "\n".join(lines) + "\n#show hd/3.\n"
+        return "\n".join(lines) + f"\n#show {head}/3.\n"
     return "\n".join(lines) + "\n#show inst/4.\n"

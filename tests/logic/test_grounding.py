@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from hilp.logic import contract
 from hilp.logic.asp import parse_atom
-from hilp.logic.grounding import ground_clauses, ground_heads, world_facts
+from hilp.logic.grounding import WorldGrounder, ground_clauses, ground_heads, world_facts
 from hilp.logic.refinement import PRECONDITION, Refiner
 from hilp.logic.terms import Comparison, Const, Literal, Var, substitute
 
@@ -105,6 +105,32 @@ def test_heads_are_the_distinct_heads_of_the_instances(room_sig, seed):
             assert sorted(pairs, key=lambda x: (x[0], str(x[1]))) == want
             assert pairs == sorted(set(pairs), key=lambda x: (x[0], fast_atoms.index(x[1])))
             assert got.body.shape == (len(pairs), 0)
+
+
+def _pairs(result, worlds=None):
+    atoms, groundings = result
+    return [sorted(((worlds[w] if worlds else int(w)), str(atoms[h])) for w, h in zip(g.world, g.head)) for g in groundings]
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.integers(0, 10**6))
+def test_a_world_grounder_gives_what_ground_heads_gives(room_sig, seed):
+    """Grounded once and queried again and again, over every world or a subset, as worlds are
+    added and across a renewed session: each query gives ground_heads' pairs on those worlds'
+    facts, and no query sees the clauses of an earlier one."""
+    rng = random.Random(seed)
+    clauses, worlds = random_case(rng, room_sig, 8)
+    grounder = WorldGrounder(worlds[:5], renew=2)
+    for step in range(5):
+        if step == 2:
+            grounder.extend(worlds[5:])
+        n = len(grounder)
+        subset = sorted(rng.sample(range(n), rng.randint(1, n))) if step % 2 else None
+        some = rng.sample(clauses, rng.randint(1, len(clauses)))
+        chosen = subset if subset is not None else list(range(n))
+        want = _pairs(ground_heads(some, world_facts([worlds[w] for w in chosen])), chosen)
+        assert _pairs(grounder.heads(some, subset)) == want
+        assert _pairs(grounder.heads(some, subset, fast=False)) == want
 
 
 def test_world_facts_name_each_predicate_apart():
