@@ -130,13 +130,16 @@ def ground_heads(clauses: Sequence[Clause], facts: str, *, fast: bool = True) ->
     return _heads(asp.solve_arguments(program, ["base"], 3, origin="<candidates>", fast=fast), len(clauses))
 
 
+SUBSET_SHARE = 0.75  # WorldGrounder: a subset of fewer worlds than this share is grounded from text
+
+
 class WorldGrounder:
     """:func:`ground_heads` over worlds whose facts clingo reads and grounds once (an
     :class:`hilp.logic.asp.Session`), for a learner that grounds new candidates over the same
     worlds again and again: only the candidates are parsed and grounded per call.
 
     Worlds are numbered 0, 1, ... as added (:meth:`extend`); :meth:`heads` grounds over all of them
-    or over a subset. After ``renew`` calls the session is started again from the facts (each
+    or over a subset (one of fewer than ``SUBSET_SHARE`` of the worlds from its facts' text). After ``renew`` calls the session is started again from the facts (each
     call leaves a little of clingo's memory behind).
     """
 
@@ -158,6 +161,10 @@ class WorldGrounder:
     def heads(self, clauses: Sequence[Clause], worlds: Sequence[int] | None = None, *, fast: bool = True) -> tuple[list[Atom], list[ClauseGrounding]]:
         """What ``ground_heads(clauses, world_facts(those worlds, numbered as here))`` gives."""
         _positive_bodies(clauses)
+        if worlds is not None and len(worlds) < SUBSET_SHARE * len(self._facts):
+            # clingo grounds a query's body over every world before the selection prunes it, so
+            # a small subset is quicker grounded from its own facts' text (numbered as here)
+            return ground_heads(clauses, "".join(self._facts[int(w)] for w in worlds), fast=fast)
         if self._session is None or self._session.queries >= self.renew:
             self._session = asp.Session("".join(self._facts), origin="<candidates>")
         session = self._session
