@@ -40,6 +40,7 @@ class Step(NamedTuple):
     ended: bool  # the option terminates here (β = 1): its subgoal holds, or the trial cannot go on
     success: bool  # the subgoal holds after the step
     blocked: bool = False  # the trial ended where the subgoal cannot hold (a shut door reached): no retry from the saved world
+    frames: int = 1  # env steps the step took: more where the domain acts on after the option's action (a look-around)
 
 
 @runtime_checkable

@@ -72,11 +72,11 @@ def run_trial(domain: Domain, subgoal: Atom, policy: Policy, budget: int, rng: n
         if a is None:
             break
         step = domain.step(a)
-        steps += 1
+        steps += step.frames
         ret += step.reward
         x2 = domain.option_input(subgoal) if reads else None
         if learn:
-            policy.observe(x, a, policy.eta if step.success else step.reward, x2, step.ended, steps == budget and not step.ended, rng)
+            policy.observe(x, a, policy.eta if step.success else step.reward, x2, step.ended, steps >= budget and not step.ended, rng)
             actions.append(a)
         if step.ended:
             success, blocked = step.success, step.blocked

@@ -33,7 +33,7 @@ try:
     import hilp.envs.minigrid as _minigrid_envs
 except ImportError as _err:  # the optional extra is missing: the registry reports this line
     raise ImportError(str(_err)) from None
-from hilp.envs.minigrid.labels import START, TARGETS
+from hilp.envs.minigrid.labels import KINDS, ROOM, START, room_cells, walkable
 from hilp.envs.minigrid.oracle import plan
 from hilp.logic.errors import InputError
 from hilp.logic.signature import Signature
@@ -51,7 +51,8 @@ TASKS = (
 N_ACTIONS = 6  # left, right, forward, pickup, drop, toggle
 _IMAGE = 7 * 7 * 3
 _SCALE = np.tile(np.array([1 / 10, 1 / 5, 1 / 2], dtype=np.float32), 49)  # MiniGrid's object, colour, state indices
-N_INPUTS = _IMAGE + len(TARGETS) + 5
+N_INPUTS = _IMAGE + len(KINDS) + 5
+LOOK = 4  # left turns after a room is reached: the agent looks around once
 P_NEAR = 0.8  # hilp record: a subgoal the agent can reach now with this probability, else any named object
 
 
@@ -110,6 +111,7 @@ class MiniGridDomain:
         self._target = ""
         self._carried = None
         self._won = False
+        self.looked = 0  # env steps spent looking around after reaching a room, since construction
         self.env.reset(seed=0)  # a world from the start, as the other domains have (the goal names its object)
 
     @classmethod
@@ -165,21 +167,35 @@ class MiniGridDomain:
         u = self.u.inner
         x = np.zeros(N_INPUTS, dtype=np.float32)
         x[:_IMAGE] = self.u.image.reshape(-1) * _SCALE  # MiniGrid's observation of its last step
-        found = self.u.memory.objects(u).get(str(subgoal.args[0]))
-        if found is not None and found[1] is not None:
-            obj, pos = found
+        name = str(subgoal.args[0])
+        memory = self.u.memory
+        room = memory.room_number(name)
+        kind, pos, is_open = None, None, False
+        if room:
+            cells = room_cells(memory, walkable(u, memory), room)
+            if cells:  # its nearest walkable seen cell
+                kind, pos = ROOM, min(cells, key=lambda c: (abs(c[0] - u.agent_pos[0]) + abs(c[1] - u.agent_pos[1]), c))
+        else:
+            found = memory.objects(u).get(name)
+            if found is not None and found[1] is not None:
+                (obj, pos), kind = found, found[0].type
+                is_open = obj.type == "door" and obj.is_open
+        if kind is not None:
             rel = np.subtract(pos, u.agent_pos)
-            x[_IMAGE + TARGETS.index(obj.type)] = 1.0
+            x[_IMAGE + KINDS.index(kind)] = 1.0
             x[-5] = float(rel @ u.dir_vec) / u.grid.width
             x[-4] = float(rel @ u.right_vec) / u.grid.width
-            x[-3] = float(obj.type == "door" and obj.is_open)
+            x[-3] = float(is_open)
             x[-1] = 1.0
         x[-2] = float(u.carrying is not None)
         return x
 
     def achieved(self, name: str) -> bool:
-        """Whether ``reach(name)`` holds now: carried, or the agent stands on it."""
+        """Whether ``reach(name)`` holds now: carried, or the agent stands on it (in it, for a room)."""
         u = self.u.inner
+        room = self.u.memory.room_number(name)
+        if room:
+            return int(self.u.memory.rooms[tuple(int(v) for v in u.agent_pos)]) == room
         if u.carrying is not None and getattr(u.carrying, "hilp_name", None) == name:
             return True
         found = self.u.memory.objects(u).get(name)
@@ -190,11 +206,25 @@ class MiniGridDomain:
         self._spent += 1
         self._won |= bool(terminated and reward > 0)
         success = self.achieved(self._target)
+        frames = 1
         if success:
             self.u.place = self._target
+            if self.u.memory.room_number(self._target):
+                frames += self._look_around()
         carried = self.u.inner.carrying
         wrong = carried is not None and carried is not self._carried and not success
-        return Step(float(reward), success or terminated or wrong, success)
+        return Step(float(reward), success or terminated or wrong, success, frames=frames)
+
+    def _look_around(self) -> int:
+        """Turn once around where the agent stands (``LOOK`` left turns, while the episode's
+        steps last): the steps it took."""
+        turns = 0
+        while turns < LOOK and not self.truncated:
+            self.env.unwrapped.step(self.u.inner.actions.left)
+            self._spent += 1
+            turns += 1
+        self.looked += turns
+        return turns
 
     def relabel(self, option, trial: TrialLog) -> None:
         """No hindsight relabelling yet."""

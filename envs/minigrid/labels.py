@@ -10,7 +10,9 @@ cell, and it sees the cells it changes.
 
 Rooms are the 4-connected regions of cells that are neither wall nor door, numbered in row-major
 order of their first cell (``room1``, ...): the map's walls and doors fix them once per episode,
-and a room is named in the state only once one of its cells has been seen.
+and a room is named in the state only once one of its cells has been seen. A room is also a place
+to reach (``reach(room2)``: stand on one of its cells; the domain then looks around there), since
+from a doorway the agent sees only ahead and part of the room beyond may stay unseen.
 
 The labelling (:func:`label`) is docs/minigrid.md's signature: types, colours, rooms, door states
 and what the agent carries, as observed; ``connect(X,Y)`` and ``lock(X,Y)``, read off the seen
@@ -31,6 +33,8 @@ from hilp.logic.terms import atom
 PORTABLE = ("key", "ball", "box")  # what the agent can pick up
 TARGETS = PORTABLE + ("door", "goal")  # what a subgoal may name
 START = "start"  # the agent's place before it has reached anything
+ROOM = "room"  # a room's name is ROOM + its number; a place to reach as objects are
+KINDS = TARGETS + (ROOM,)  # what a subgoal's target may be
 _NAMEABLE = np.isin(np.arange(256), [OBJECT_TO_IDX[t] for t in TARGETS])  # by MiniGrid's object index: what a subgoal may name
 _STEPS = ((1, 0), (0, 1), (-1, 0), (0, -1))  # MiniGrid's directions: right, down, left, up
 
@@ -175,6 +179,13 @@ class Memory:
             out[u.carrying.hilp_name] = (u.carrying, None)
         return out
 
+    def room_number(self, name: str) -> int:
+        """N of ``roomN`` when that room exists and has a seen cell, else 0."""
+        if not name.startswith(ROOM) or not name[len(ROOM):].isdigit():
+            return 0
+        r = int(name[len(ROOM):])
+        return r if 0 < r <= int(self.rooms.max()) and self.seen[self.rooms == r].any() else 0
+
     def room_names(self, cells) -> list:
         """``roomN`` of the rooms among ``cells`` (door cells give their neighbours) that have a seen cell."""
         out = set()
@@ -195,6 +206,11 @@ def walkable(u, memory: Memory) -> np.ndarray:
     ax, ay = u.agent_pos
     free[ax, ay] = True
     return free
+
+
+def room_cells(memory: Memory, free: np.ndarray, room: int) -> set:
+    """The walkable seen cells of room number ``room``: where the agent stands once it has reached it."""
+    return {(int(x), int(y)) for x, y in zip(*np.nonzero((memory.rooms == room) & free))}
 
 
 def neighbours(pos: tuple, w: int, h: int) -> list:
@@ -259,6 +275,14 @@ def label(u, memory: Memory, place: str) -> frozenset:
             places[name] = _regions_near([pos] if obj.type in ("door", "goal") else stand_cells(obj, pos, free), free, region)
     if place != START:
         places[START] = _regions_near([memory.start], free, region)
+    # Rooms: where each seen room's walkable seen cells lie; a room is reached on any of them.
+    rooms = {}
+    for r in np.unique(memory.rooms[memory.seen & free]).tolist():
+        if r:
+            rooms[f"{ROOM}{r}"] = (int(r), {int(region[c]) for c in room_cells(memory, free, r)} - {0})
+    for name, (r, at) in rooms.items():
+        if name != place:
+            places[name] = at
     for name, (obj, pos) in objs.items():
         if pos is None or obj.type not in TARGETS:
             continue
@@ -268,6 +292,11 @@ def label(u, memory: Memory, place: str) -> frozenset:
             # (an agent already standing in an open door or on the goal does not reach it again)
             if src != name and at & reach and not (src == place and pos == agent):
                 out.add(atom(kind, src, name))
+    for name, (r, reach) in rooms.items():
+        for src, at in places.items():
+            # (an agent standing in a room does not reach it again)
+            if src != name and at & reach and not (src == place and int(memory.rooms[agent]) == r):
+                out.add(atom("connect", src, name))
     return frozenset(out)
 
 

@@ -4,7 +4,8 @@
 shortest path over the cells the agent has seen and can walk (:func:`~.labels.walkable`) to where
 it stands to reach Y, then act on Y — step onto the goal square; face a door, ``toggle`` it unless it
 is open, step into it; face a key, ball or box and ``pickup``, first ``drop`` ping what it carries on
-a free cell beside it (one not in front of a door where there is one). It plans nothing (None) where
+a free cell beside it (one not in front of a door where there is one); for a room, walk to the
+nearest of its cells (the domain looks around there). It plans nothing (None) where
 the labelling says the subgoal cannot hold: Y unseen or carried, no walkable way to it, a locked
 door without a key of its colour in hand.
 """
@@ -16,7 +17,7 @@ from typing import Optional
 
 import numpy as np
 
-from .labels import neighbours, stand_cells, walkable
+from .labels import neighbours, room_cells, stand_cells, walkable
 
 LEFT, RIGHT, FORWARD, PICKUP, DROP, TOGGLE, DONE = range(7)
 _DIRS = ((1, 0), (0, 1), (-1, 0), (0, -1))
@@ -66,6 +67,14 @@ def walk(pos: tuple, d: int, path: list) -> tuple:
 
 def plan(u, memory, name: str) -> Optional[list]:
     """MiniGrid actions that reach ``name`` from the agent's pose, or None (the module docstring)."""
+    room = memory.room_number(name)
+    if room:
+        free = walkable(u, memory)
+        agent = tuple(int(v) for v in u.agent_pos)
+        if memory.rooms[agent] == room:
+            return None  # already there
+        path = shortest_path(free, agent, room_cells(memory, free, room))
+        return None if path is None else walk(agent, int(u.agent_dir), path)[0]
     found = memory.objects(u).get(name)
     if found is None or found[1] is None:
         return None

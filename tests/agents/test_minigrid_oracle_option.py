@@ -68,7 +68,8 @@ def test_the_minigrid_oracle_ablation_solves_doorkey():
     assert isinstance(agent.option, OracleOption) and not agent.option.reads_input
     results = [r for _ in range(3) for r in agent.episode(3) if not r.model]
     assert all(r.success for r in results)  # key, door, goal: the oracle does each one the high level sets
-    assert agent.option.steps == sum(r.env_steps for r in results)
+    # every env step is one the oracle took, or one of the look-arounds after reaching a room
+    assert agent.option.steps + agent.domain.looked == sum(r.env_steps for r in results)
 
 
 @pytest.mark.parametrize("name", ["room", "robot_nav", "minigrid"])

@@ -105,3 +105,24 @@ def test_an_episode_ends_when_minigrid_max_steps_are_spent():
     log = list(record(MiniGridDomain(TASKS[0]), episodes=2, seed=0))
     for ep in (0, 1):
         assert sum(t.steps for t in log if t.episode == ep) <= limit + MiniGridDomain.record_budget
+
+
+def test_a_room_is_a_place_to_reach_and_look_around_in():
+    """Standing in the door of DoorKey-8x8 (seed 0) the agent sees only ahead and not the goal;
+    reach(room2) walks into the room beyond and turns once around there (4 more env steps in the
+    trial), after which the goal is seen and connected. The room the agent stands in is not offered."""
+    d = MiniGridDomain("MiniGrid-DoorKey-8x8-v0")
+    d.reset(seed=0)
+    assert reach(d, "key_yellow").success and reach(d, "door_yellow").success
+    state = d.state()
+    assert atom("connect", "door_yellow", "goal") not in state
+    assert {atom("connect", "door_yellow", "room1"), atom("connect", "door_yellow", "room2")} <= state
+    before = d.looked
+    t = reach(d, "room2")
+    assert t.success and d.looked - before == 4 and t.steps >= 5  # one step at least into the room, then the turns
+    assert d.achieved("room2") and not d.achieved("room1")
+    state = d.state()
+    assert atom("reach", "room2") in state and atom("connect", "room2", "goal") in state
+    assert atom("connect", "room2", "room2") not in state
+    assert not reach(d, "room2").success  # already there: the oracle has nothing to do
+    assert reach(d, "goal").success and d.solved
