@@ -16,7 +16,8 @@ initiation set). Its actions are MiniGrid's first six (``done`` does nothing in 
 A trial ends when the subgoal holds, when the env's episode terminates, or when the agent picks up
 something other than its target.
 
-Not yet here: options pre-training (``--pretrain``) and hindsight relabelling.
+``--pretrain N`` trains the option for N low-level steps on reachable subgoals before the first
+episode (:meth:`MiniGridDomain.pretrain`). Not yet here: hindsight relabelling.
 """
 
 from __future__ import annotations
@@ -240,9 +241,35 @@ class MiniGridDomain:
         return DQNOption(N_INPUTS, N_ACTIONS, config, seed, initiation=can_start)
 
     def pretrain(self, option, steps: int, seed: int, progress=None) -> int:
-        if steps:
-            raise InputError("--pretrain", "the minigrid domain has no option pre-training yet")
-        return 0
+        """Pre-train the shared option for about ``steps`` low-level steps (the last trial runs to
+        its end) on subgoals it can reach: in layouts drawn from ``seed``, trial after trial toward
+        a target ``connect``-ed to where the agent is (a key, a door, a room, the goal; a locked
+        door with its key in hand), learning from every step (:func:`hilp.agents.solver.run_trial`),
+        a new layout when the episode ends or nothing is reachable. Returns the env steps taken,
+        look-arounds included."""
+        if steps <= 0:
+            return 0
+        from hilp.agents.solver import run_trial
+
+        rng = np.random.default_rng([seed, 7])
+        done = 0
+        fresh = True
+        while done < steps:
+            if fresh:
+                self.reset(seed=int(rng.integers(2**31)))
+                fresh = False
+            state = self.state()
+            here = self.u.place
+            pool = [g for g in self.subgoals(state) if atom("connect", here, g.args[0]) in state or atom("lock", here, g.args[0]) in state]
+            if not pool:
+                fresh = True
+                continue
+            trial = run_trial(self, pool[int(rng.integers(len(pool)))], option, self.budget, rng, learn=True)
+            done += trial.steps
+            fresh = self.truncated or self.solved or bool(self.u.terminated)
+            if progress is not None:
+                progress(done)
+        return done
 
     # -- hilp record and hilp render -------------------------------------------------------------
     def explore(self, rng: np.random.Generator) -> Atom:

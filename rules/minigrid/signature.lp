@@ -3,7 +3,8 @@
 % `start` names the agent's place before it has reached anything. Read by grounding these facts.
 
 % Subgoal (P_G): the agent reaches object X -- stands on the goal square, stands in door X (opening
-% it first), or picks up key, ball or box X (dropping what it carries beside it first).
+% it first), or picks up key, ball or box X (dropping what it carries beside it first) -- or seen
+% room X (room1, ...): stands on one of its cells, then looks around once.
 subgoal(reach, 1).
 
 % Properties (P_C), as observed now:

@@ -126,3 +126,24 @@ def test_a_room_is_a_place_to_reach_and_look_around_in():
     assert atom("connect", "room2", "room2") not in state
     assert not reach(d, "room2").success  # already there: the oracle has nothing to do
     assert reach(d, "goal").success and d.solved
+
+
+def test_pretraining_trains_the_shared_option_on_reachable_subgoals():
+    """--pretrain N: the option learns from about N low-level steps of trials toward subgoals it can
+    reach (the last trial runs to its end), every env step counted (look-arounds too), progress
+    reported as it goes, the same steps for the same seed."""
+    from hilp.agents.options import OptionConfig
+
+    def run(seed):
+        d = MiniGridDomain("MiniGrid-DoorKey-5x5-v0")
+        option = d.make_option(OptionConfig(learning_starts=32), seed=0)
+        seen = []
+        n = d.pretrain(option, 300, seed=seed, progress=seen.append)
+        return d, option, n, seen
+
+    d, option, n, seen = run(0)
+    assert 300 <= n < 300 + d.budget + 4
+    assert option.steps + d.looked == n and option.updates > 0
+    assert seen == sorted(seen) and seen[-1] == n and len(seen) > 1
+    assert run(0)[2] == n
+    assert d.pretrain(option, 0, seed=0) == 0
