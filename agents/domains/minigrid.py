@@ -149,8 +149,9 @@ class MiniGridDomain:
         return self._won
 
     def subgoals(self, state: frozenset, known: frozenset = frozenset()) -> list:
-        """``reach`` of the objects named in the state (never ``start``); cached."""
-        return self._offer(state, known)
+        """``reach`` of the objects and rooms named in the state (never ``start``, never a room
+        the state calls ``explored``: there is nothing left to see in it); cached."""
+        return [g for g in self._offer(state, known) if atom("explored", g.args[0]) not in state]
 
     def save(self):
         return self.u.get_state(), self._won

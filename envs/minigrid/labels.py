@@ -12,7 +12,8 @@ Rooms are the 4-connected regions of cells that are neither wall nor door, numbe
 order of their first cell (``room1``, ...): the map's walls and doors fix them once per episode,
 and a room is named in the state only once one of its cells has been seen. A room is also a place
 to reach (``reach(room2)``: stand on one of its cells; the domain then looks around there), since
-from a doorway the agent sees only ahead and part of the room beyond may stay unseen.
+from a doorway the agent sees only ahead and part of the room beyond may stay unseen; once every
+cell of a room has been seen the room is ``explored``.
 
 The labelling (:func:`label`) is docs/minigrid.md's signature: types, colours, rooms, door states
 and what the agent carries, as observed; ``connect(X,Y)`` and ``lock(X,Y)``, read off the seen
@@ -283,6 +284,9 @@ def label(u, memory: Memory, place: str) -> frozenset:
     for name, (r, at) in rooms.items():
         if name != place:
             places[name] = at
+    for r in np.unique(memory.rooms[memory.seen]).tolist():
+        if r and memory.seen[memory.rooms == r].all():
+            out.add(atom("explored", f"{ROOM}{r}"))
     for name, (obj, pos) in objs.items():
         if pos is None or obj.type not in TARGETS:
             continue

@@ -25,6 +25,8 @@ property(in_room, 2).
 property(open, 1).
 property(closed, 1).
 property(locked, 1).
+% every cell of seen room R has been seen (a room is a subgoal only while it is not).
+property(explored, 1).
 
 % Event (P_E): the agent carries object X (one at a time).
 event(carrying, 1).
@@ -43,6 +45,7 @@ type(in_room, (obj, room)).
 type(open, (obj,)).
 type(closed, (obj,)).
 type(locked, (obj,)).
+type(explored, (obj,)).
 type(carrying, (obj,)).
 
 max_body(4).

@@ -110,13 +110,17 @@ def test_an_episode_ends_when_minigrid_max_steps_are_spent():
 def test_a_room_is_a_place_to_reach_and_look_around_in():
     """Standing in the door of DoorKey-8x8 (seed 0) the agent sees only ahead and not the goal;
     reach(room2) walks into the room beyond and turns once around there (4 more env steps in the
-    trial), after which the goal is seen and connected. The room the agent stands in is not offered."""
+    trial), after which the goal is seen and connected. Neither the room the agent stands in nor a
+    room seen whole (explored) is offered."""
     d = MiniGridDomain("MiniGrid-DoorKey-8x8-v0")
     d.reset(seed=0)
     assert reach(d, "key_yellow").success and reach(d, "door_yellow").success
     state = d.state()
     assert atom("connect", "door_yellow", "goal") not in state
     assert {atom("connect", "door_yellow", "room1"), atom("connect", "door_yellow", "room2")} <= state
+    # the room left behind is seen whole, so it is no subgoal; the room beyond the door is one
+    assert atom("explored", "room1") in state and atom("explored", "room2") not in state
+    assert atom("reach", "room2") in d.subgoals(state) and atom("reach", "room1") not in d.subgoals(state)
     before = d.looked
     t = reach(d, "room2")
     assert t.success and d.looked - before == 4 and t.steps >= 5  # one step at least into the room, then the turns
@@ -124,6 +128,7 @@ def test_a_room_is_a_place_to_reach_and_look_around_in():
     state = d.state()
     assert atom("reach", "room2") in state and atom("connect", "room2", "goal") in state
     assert atom("connect", "room2", "room2") not in state
+    assert atom("explored", "room2") in state and atom("reach", "room2") not in d.subgoals(state)
     assert not reach(d, "room2").success  # already there: the oracle has nothing to do
     assert reach(d, "goal").success and d.solved
 
