@@ -149,9 +149,9 @@ class MiniGridDomain:
         return self._won
 
     def subgoals(self, state: frozenset, known: frozenset = frozenset()) -> list:
-        """``reach`` of the objects and rooms named in the state (never ``start``, never a room
-        the state calls ``explored``: there is nothing left to see in it); cached."""
-        return [g for g in self._offer(state, known) if atom("explored", g.args[0]) not in state]
+        """``reach`` of the objects and rooms named in the state and in ``known`` (never
+        ``start``, never a room either calls ``explored``: there is nothing left to see in it)."""
+        return [g for g in self._offer(state, known) if atom("explored", g.args[0]) not in state and atom("explored", g.args[0]) not in known]
 
     def save(self):
         return self.u.get_state(), self._won

@@ -129,6 +129,8 @@ def test_a_room_is_a_place_to_reach_and_look_around_in():
     assert atom("reach", "room2") in state and atom("connect", "room2", "goal") in state
     assert atom("connect", "room2", "room2") not in state
     assert atom("explored", "room2") in state and atom("reach", "room2") not in d.subgoals(state)
+    # ... nor where only the known properties say so (the frontier's offer: no state, what was seen)
+    assert atom("reach", "room2") not in d.subgoals(frozenset(), frozenset(a for a in state if a.pred in ("connect", "explored")))
     assert not reach(d, "room2").success  # already there: the oracle has nothing to do
     assert reach(d, "goal").success and d.solved
 
