@@ -10,6 +10,7 @@ gets wrong, and a widened search while positives stay missed. docs/induce.md.
 from __future__ import annotations
 
 import logging
+import math
 from collections import Counter
 from dataclasses import dataclass, field, replace
 from typing import Callable, Optional, Sequence
@@ -29,6 +30,27 @@ from .model import TrainSettings, compress, fit, program
 
 log = logging.getLogger(__name__)
 
+# Settings.tolerance: failures a body item excludes that are less likely than SIGNIFICANCE to be
+# the option's are the world's; the option is taken to fail at least OPTION_FAILURES of the time,
+# so that one failure alone never is (a clause with a thousand successes and no failure yet).
+SIGNIFICANCE = 0.001
+OPTION_FAILURES = 0.01
+
+
+def binomial_tail(k: int, n: int, p: float) -> float:
+    """P(X >= k) for X ~ Binomial(n, p)."""
+    if k <= 0:
+        return 1.0
+    if k > n or p <= 0.0:
+        return 0.0
+    if p >= 1.0:
+        return 1.0
+    lp, lq = math.log(p), math.log1p(-p)
+    logs = [math.lgamma(n + 1) - math.lgamma(i + 1) - math.lgamma(n - i + 1) + i * lp + (n - i) * lq for i in range(k, n + 1)]
+    top = max(logs)
+    return min(1.0, math.exp(top) * sum(math.exp(v - top) for v in logs))
+
+
 @dataclass(frozen=True)
 class Settings:
     seed: int = 0
@@ -44,9 +66,11 @@ class Settings:
     holdout: float = 0.0
     # Precondition clauses only: a body item is also dropped when the clause without it derives,
     # beyond what it derived, only negatives that weigh at most this share of the positives it
-    # derives. A logged failure may be the option's, not the world's (the noise above): without
-    # this, one such failure buys a clause an extra literal that excludes it. 0 (`hilp induce`):
-    # only items that change nothing are dropped. The ilp agent's rule model uses 0.05.
+    # derives, and no more of them than the option's failures make likely (a binomial tail of at
+    # least SIGNIFICANCE at the clause's own failure rate). A logged failure may be the option's,
+    # not the world's (the noise above): without this, one such failure buys a clause an extra
+    # literal that excludes it. 0 (`hilp induce`): only items that change nothing are dropped.
+    # The ilp agent's rule model uses 0.05.
     tolerance: float = 0.0
     # Processes that ground coverage chunks at once (hilp.logic.workers); `hilp induce` uses every core.
     workers: int = 1
@@ -274,7 +298,15 @@ class TaskLearner:
             return False
         extra = np.setdiff1d(got, ids, assume_unique=True)
         added = float(weights[extra][labels[extra] == 0].sum())
-        return added <= tol * float(weights[got][labels[got] == 1].sum())
+        if added > tol * float(weights[got][labels[got] == 1].sum()):
+            return False
+        # ... and only as many failures as the option's failures make likely: a binomial tail of
+        # at least SIGNIFICANCE at the clause's own failure rate (Laplace, and at least
+        # OPTION_FAILURES). An item whose excluded examples fail far more often than those it
+        # keeps says something of the world (what the subgoal needs), not of the option.
+        kept_failures = float(weights[ids][labels[ids] == 0].sum())
+        rate = max((kept_failures + 1.0) / (float(weights[ids].sum()) + 2.0), OPTION_FAILURES)
+        return binomial_tail(round(added), round(float(weights[extra].sum())), rate) >= SIGNIFICANCE
 
     def prune_reduced(self, program: list[Chosen]) -> tuple[list[Chosen], int]:
         """``program`` less, smallest first, every clause whose removal adds no crisp error now that

@@ -7,18 +7,28 @@ soon after the rules change and ever later while refits change nothing.
 ``hilp train --env room --agent ilp --seed 0`` on ``benchmarks/lock_chains.py``'s map chain1, each
 distinct transition with its count: among 745 successes and 119 failures, one failure of the
 option (the blue lock tried with the blue key) that no success from the same state outweighs.
+
+``data/nav-black-after-grey.jsonl.gz`` is the model's training set at the end of the nav sweep's
+``hilp train --env robot_nav --world train --agent ilp --pretrain 120000 --seed 1`` (150 real
+episodes, commit 3c90682): 306 distinct successes and 38 failures, among them 13 attempts at
+yellow after grey but before red, which the world refuses.
 """
 
 import gzip
 import json
+import math
 from dataclasses import replace
 from pathlib import Path
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hilp.agents import rule_model
 from hilp.agents.domain import make
 from hilp.agents.hierarchy import AgentConfig
 from hilp.agents.ilp_agent import ILPAgent
 from hilp.agents.rule_model import ModelConfig, RuleModel, learn_rules
+from hilp.learner.target import binomial_tail
 from hilp.logic.errors import Where
 from hilp.logic.refinement import PRECONDITION, Refiner
 from hilp.logic.resources import shipped
@@ -28,16 +38,21 @@ from hilp.logic.terms import atom
 from hilp.logic.transitions import Transition, transition_from_json
 
 DATA = Path(__file__).resolve().parent / "data" / "chain-known-properties.jsonl.gz"
+NAV_DATA = Path(__file__).resolve().parent / "data" / "nav-black-after-grey.jsonl.gz"
 SIG = Signature.from_file(shipped("room", "signature.lp"))
 
 
-def chain_log() -> list:
+def counted_log(path: Path, sig: Signature) -> list:
     out = []
-    with gzip.open(DATA, "rt") as f:
+    with gzip.open(path, "rt") as f:
         for line in f:
             obj = json.loads(line)
-            out += [transition_from_json({k: v for k, v in obj.items() if k != "count"}, SIG, Where(str(DATA)))] * obj["count"]
+            out += [transition_from_json({k: v for k, v in obj.items() if k != "count"}, sig, Where(str(path)))] * obj["count"]
     return out
+
+
+def chain_log() -> list:
+    return counted_log(DATA, SIG)
 
 
 def preconditions(rules) -> set:
@@ -51,6 +66,25 @@ def test_a_precondition_keeps_no_literal_whose_only_use_is_to_exclude_one_failur
     exact = preconditions(learn_rules(log, SIG, 0, tolerance=0.0))
     assert exact != reference and len(exact) > len(reference)  # one failure buys extra literals and a clause
     assert preconditions(learn_rules(log, SIG, 0, tolerance=ModelConfig().tolerance)) == reference
+
+
+def test_a_precondition_keeps_a_literal_whose_excluded_failures_are_too_many_to_be_the_options():
+    """Black counts only after grey: dropping ``is_black(Y)`` from ``connect(X,Y), is_black(Y),
+    visited_grey`` adds 13 failures (yellow after grey, before red) against 151 more successes,
+    within the 5 % share; but the clause itself has no failure in 122, so 13 are not the option's.
+    Every precondition learned is the reference's for train's four colours."""
+    sig = Signature.from_file(shipped("robot_nav", "signature.lp"))
+    ref = Refiner(sig, PRECONDITION)
+    learned = {str(ref.canonical(c)) for c in learn_rules(counted_log(NAV_DATA, sig), sig, 0, tolerance=ModelConfig().tolerance).precondition}
+    reference = {str(ref.canonical(c)) for c in load_rules(shipped("robot_nav", "reference.lp"), sig).precondition}
+    assert learned == {c for c in reference if "green" not in c and "blue" not in c}  # no such circle on train
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 30), st.integers(0, 30), st.floats(0.001, 0.999))
+def test_binomial_tail_is_the_sum_of_the_probabilities(k, n, p):
+    want = sum(math.comb(n, i) * p**i * (1 - p) ** (n - i) for i in range(k, n + 1))
+    assert math.isclose(binomial_tail(k, n, p), min(want, 1.0), rel_tol=1e-9, abs_tol=1e-12)
 
 
 def state(*atoms) -> frozenset:
