@@ -176,7 +176,11 @@ class WorldGrounder:
             select = "".join(f"{world}({int(w)}).\n" for w in worlds)
         head = f"hd{session.queries}"
         rules = select + _instance_rules(clauses, False, heads_only=True, world=world, head=head, extra=(Literal(Atom(on, ())),))
-        return _heads(session.query(rules, 3, fast=fast), len(clauses))
+        try:
+            return _heads(session.query(rules, 3, fast=fast), len(clauses))
+        except BaseException:
+            self._session = None  # a control that failed mid-step is not used again
+            raise
 
 
 def _heads(columns: list[list], n_clauses: int) -> tuple[list[Atom], list[ClauseGrounding]]:

@@ -136,3 +136,20 @@ def test_a_world_grounder_gives_what_ground_heads_gives(room_sig, seed):
 def test_world_facts_name_each_predicate_apart():
     world = [parse_atom("connect(1,2)"), parse_atom("visited_black"), parse_atom('note("a(b")')]
     assert world_facts([world]) == 'ex_connect(0,1,2).\nex_note(0,"a(b").\nex_visited_black(0).\nworld(0).\n'
+
+
+def test_a_world_grounder_recovers_from_a_query_clingo_refuses():
+    from hilp.logic.errors import InputError
+    from hilp.logic.terms import Atom, Clause
+
+    worlds = [[parse_atom("q(1)")], [parse_atom("q(2)")]]
+    grounder = WorldGrounder(worlds)
+    unsafe = Clause(Atom("g", (Var("Z"),)), (Literal(Atom("q", (Var("X"),))),))  # Z is in no body literal
+    good = Clause(Atom("g", (Var("X"),)), (Literal(Atom("q", (Var("X"),))),))
+    try:
+        grounder.heads([unsafe])
+    except InputError as err:
+        assert "<candidates>" in str(err)
+    else:
+        raise AssertionError("clingo grounded an unsafe rule")
+    assert _pairs(grounder.heads([good])) == [[(0, "g(1)"), (1, "g(2)")]]
