@@ -111,6 +111,7 @@ class MiniGridDomain:
         self._offer = SubgoalOffer(self.signature, lambda g: str(g.args[0]) != START)
         self._target = ""
         self._carried = None
+        self._room_cells = None
         self._won = False
         self.looked = 0  # env steps spent looking around after reaching a room, since construction
         self.env.reset(seed=0)  # a world from the start, as the other domains have (the goal names its object)
@@ -164,6 +165,7 @@ class MiniGridDomain:
     def begin(self, subgoal: Atom) -> None:
         self._target = str(subgoal.args[0])
         self._carried = self.u.inner.carrying
+        self._room_cells = None  # the target room's walkable seen cells, found once per trial
 
     def option_input(self, subgoal: Atom) -> np.ndarray:
         u = self.u.inner
@@ -174,7 +176,10 @@ class MiniGridDomain:
         room = memory.room_number(name)
         kind, pos, is_open = None, None, False
         if room:
-            cells = room_cells(memory, walkable(u, memory), room)
+            cells = self._room_cells if self._room_cells is not None and self._room_cells[0] == name else None
+            if cells is None:
+                cells = self._room_cells = (name, room_cells(memory, walkable(u, memory), room))
+            cells = cells[1]
             if cells:  # its nearest walkable seen cell
                 kind, pos = ROOM, min(cells, key=lambda c: (abs(c[0] - u.agent_pos[0]) + abs(c[1] - u.agent_pos[1]), c))
         else:

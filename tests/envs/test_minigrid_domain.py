@@ -121,6 +121,12 @@ def test_a_room_is_a_place_to_reach_and_look_around_in():
     # the room left behind is seen whole, so it is no subgoal; the room beyond the door is one
     assert atom("explored", "room1") in state and atom("explored", "room2") not in state
     assert atom("reach", "room2") in d.subgoals(state) and atom("reach", "room1") not in d.subgoals(state)
+    # the learned option sees a room as a target of its own kind, at its nearest seen cell
+    from hilp.agents.domains.minigrid import _IMAGE, KINDS
+
+    d.begin(atom("reach", "room2"))
+    x = d.option_input(atom("reach", "room2"))
+    assert x[_IMAGE + KINDS.index("room")] == 1.0 and x[-1] == 1.0 and abs(x[-5]) + abs(x[-4]) > 0
     before = d.looked
     t = reach(d, "room2")
     assert t.success and d.looked - before == 4 and t.steps >= 5  # one step at least into the room, then the turns
