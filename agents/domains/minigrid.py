@@ -4,15 +4,17 @@ A world is a registered MiniGrid env id (``--world MiniGrid-DoorKey-8x8-v0``). T
 :mod:`hilp.envs.minigrid.labels`: only what the agent has seen, objects named by type and colour.
 Subgoals are ``reach(Y)`` of a seen object Y: step onto the goal square; stand in door Y, opening
 it first (a locked one opens only with the key of its colour in hand); pick up key, ball or box Y,
-dropping what is carried beside it first. The goal is the mission's: ``reach(goal)``, or
-``reach(T)`` for the object T it says to pick up.
+dropping what is carried beside it first; or of a seen room Y not yet seen whole (``explored``)
+and not the one the agent stands in: step onto its nearest seen cell, then turn once around (the
+turns are env steps of the trial, ``Step.frames``). The goal is the mission's: ``reach(goal)``,
+or ``reach(T)`` for the object T it says to pick up.
 
 The option is one goal-conditioned DQN shared by every subgoal and every task
 (:class:`hilp.agents.options.DQNOption`) over MiniGrid's own egocentric observation (the 7×7×3
-image, scaled) and the target's features: its kind, its offset in the agent's frame (forward,
-right, over the grid's size), whether it is a door that is open, whether the agent carries
-something, and whether the target lies on the floor where the agent has seen it (the option's
-initiation set). Its actions are MiniGrid's first six (``done`` does nothing in these tasks).
+image, scaled) and the target's features: its kind (an object's type, or room), its offset in
+the agent's frame (forward, right, over the grid's size; a room's nearest walkable seen cell),
+whether it is a door that is open, whether the agent carries something, and whether the target
+lies where the agent has seen it (the option's initiation set). Its actions are MiniGrid's first six (``done`` does nothing in these tasks).
 A trial ends when the subgoal holds, when the env's episode terminates, or when the agent picks up
 something other than its target.
 
