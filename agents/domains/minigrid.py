@@ -14,7 +14,8 @@ The option is one goal-conditioned DQN shared by every subgoal and every task
 image, scaled) and the target's features: its kind (an object's type, or room), its offset in
 the agent's frame (forward, right, over the grid's size; a room's nearest walkable seen cell),
 whether it is a door that is open, whether the agent carries something, and whether the target
-lies where the agent has seen it (the option's initiation set). Its actions are MiniGrid's first six (``done`` does nothing in these tasks).
+lies where the agent has seen it (the option's initiation set). Its actions are MiniGrid's
+first six (``done`` does nothing in these tasks).
 A trial ends when the subgoal holds, when the env's episode terminates, or when the agent picks up
 something other than its target.
 
@@ -24,6 +25,7 @@ episode (:meth:`MiniGridDomain.pretrain`). Not yet here: hindsight relabelling.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -44,6 +46,8 @@ from hilp.logic.terms import Atom, atom
 
 from ..domain import Step, SubgoalOffer, TrialLog
 
+log = logging.getLogger(__name__)
+
 TASKS = (
     "MiniGrid-DoorKey-8x8-v0",
     "MiniGrid-KeyCorridorS3R3-v0",
@@ -56,6 +60,7 @@ _IMAGE = 7 * 7 * 3
 _SCALE = np.tile(np.array([1 / 10, 1 / 5, 1 / 2], dtype=np.float32), 49)  # MiniGrid's object, colour, state indices
 N_INPUTS = _IMAGE + len(KINDS) + 5
 LOOK = 4  # left turns after a room is reached: the agent looks around once
+IDLE_ROUNDS = 100  # pre-training: consecutive rounds with nothing tried before it stops
 P_NEAR = 0.8  # hilp record: a subgoal the agent can reach now with this probability, else any named object
 
 
@@ -260,9 +265,12 @@ class MiniGridDomain:
         from hilp.agents.solver import run_trial
 
         rng = np.random.default_rng([seed, 7])
-        done = 0
+        done = idle = 0
         fresh = True
         while done < steps:
+            if idle >= IDLE_ROUNDS:  # layouts where nothing can be tried: stop rather than spin
+                log.warning("minigrid pre-training stopped after %d steps: %d rounds in a row found nothing to try", done, idle)
+                break
             if fresh:
                 self.reset(seed=int(rng.integers(2**31)))
                 fresh = False
@@ -270,11 +278,12 @@ class MiniGridDomain:
             here = self.u.place
             pool = [g for g in self.subgoals(state) if atom("connect", here, g.args[0]) in state or atom("lock", here, g.args[0]) in state]
             if not pool:
-                fresh = True
+                fresh, idle = True, idle + 1
                 continue
             trial = run_trial(self, pool[int(rng.integers(len(pool)))], option, self.budget, rng, learn=True)
             done += trial.steps
-            fresh = self.truncated or self.solved or bool(self.u.terminated)
+            idle = idle + 1 if trial.steps == 0 else 0
+            fresh = self.truncated or self.solved or bool(self.u.terminated) or idle > 0
             if progress is not None:
                 progress(done)
         return done

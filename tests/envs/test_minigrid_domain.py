@@ -160,3 +160,12 @@ def test_pretraining_trains_the_shared_option_on_reachable_subgoals():
     assert seen == sorted(seen) and seen[-1] == n and len(seen) > 1
     assert run(0)[2] == n
     assert d.pretrain(option, 0, seed=0) == 0
+
+
+def test_pretraining_stops_where_nothing_can_be_tried(caplog):
+    from hilp.agents.options import OptionConfig
+
+    d = MiniGridDomain("MiniGrid-DoorKey-5x5-v0")
+    d.subgoals = lambda state, known=frozenset(): []  # a world with nothing reachable, ever
+    assert d.pretrain(d.make_option(OptionConfig(), seed=0), 300, seed=0) == 0
+    assert "found nothing to try" in caplog.text
