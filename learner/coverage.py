@@ -86,7 +86,6 @@ class Examples:
             kept = self._facts[first] = (stop, world_facts(self.task.worlds[first:stop]))
         return kept[1]
 
-
     def grounder(self) -> WorldGrounder | None:
         """The task's worlds grounded once (worlds numbered as in the task), brought up to date
         with worlds added since; None for a task of more than ``KEEP`` worlds."""
@@ -128,10 +127,8 @@ def cover(examples: Examples, clauses: Sequence[Clause], worlds: Sequence[int], 
     clauses = list(clauses)
     grounder = examples.grounder()  # a task this small is one chunk: no worker would take it
     if grounder is not None:
-        worlds = np.asarray(worlds, dtype=np.int64)
-        whole = len(worlds) == len(grounder) and (worlds == np.arange(len(grounder))).all()
         chunks = [np.arange(len(grounder))]
-        results = iter([grounder.heads(clauses, None if whole else worlds.tolist())])
+        results = iter([grounder.heads(clauses, [int(w) for w in worlds])])
     else:
         chunks = _chunks(worlds)
         jobs = ((clauses, examples.facts(chunk)) for chunk in chunks)

@@ -139,8 +139,9 @@ class WorldGrounder:
     worlds again and again: only the candidates are parsed and grounded per call.
 
     Worlds are numbered 0, 1, ... as added (:meth:`extend`); :meth:`heads` grounds over all of them
-    or over a subset (one of fewer than ``SUBSET_SHARE`` of the worlds from its facts' text). After ``renew`` calls the session is started again from the facts (each
-    call leaves a little of clingo's memory behind).
+    or over a subset (one of fewer than ``SUBSET_SHARE`` of the worlds from its facts' text).
+    After ``renew`` calls the session is started again from the facts (each call leaves a little
+    of clingo's memory behind).
     """
 
     def __init__(self, worlds: Sequence[Iterable[Atom]] = (), renew: int = 64):
@@ -161,7 +162,10 @@ class WorldGrounder:
     def heads(self, clauses: Sequence[Clause], worlds: Sequence[int] | None = None, *, fast: bool = True) -> tuple[list[Atom], list[ClauseGrounding]]:
         """What ``ground_heads(clauses, world_facts(those worlds, numbered as here))`` gives."""
         _positive_bodies(clauses)
-        if worlds is not None and len(worlds) < SUBSET_SHARE * len(self._facts):
+        n = len(self._facts)
+        if worlds is not None and len(worlds) == n and np.array_equal(np.asarray(worlds), np.arange(n)):
+            worlds = None  # every world, in order: no selection
+        if worlds is not None and len(worlds) < SUBSET_SHARE * n:
             # clingo grounds a query's body over every world before the selection prunes it, so
             # a small subset is quicker grounded from its own facts' text (numbered as here)
             return ground_heads(clauses, "".join(self._facts[int(w)] for w in worlds), fast=fast)
