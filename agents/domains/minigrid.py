@@ -118,7 +118,7 @@ class MiniGridDomain:
         self._offer = SubgoalOffer(self.signature, lambda g: str(g.args[0]) != START)
         self._target = ""
         self._carried = None
-        self._room_cells = None
+        self._room_cells: dict = {}
         self._won = False
         self.looked = 0  # env steps spent looking around after reaching a room, since construction
         self.env.reset(seed=0)  # a world from the start, as the other domains have (the goal names its object)
@@ -172,7 +172,7 @@ class MiniGridDomain:
     def begin(self, subgoal: Atom) -> None:
         self._target = str(subgoal.args[0])
         self._carried = self.u.inner.carrying
-        self._room_cells = None  # the target room's walkable seen cells, found once per trial
+        self._room_cells = {}  # room name -> its walkable seen cells, found once per trial
 
     def option_input(self, subgoal: Atom) -> np.ndarray:
         u = self.u.inner
@@ -183,10 +183,9 @@ class MiniGridDomain:
         room = memory.room_number(name)
         kind, pos, is_open = None, None, False
         if room:
-            cells = self._room_cells if self._room_cells is not None and self._room_cells[0] == name else None
+            cells = self._room_cells.get(name)
             if cells is None:
-                cells = self._room_cells = (name, room_cells(memory, walkable(u, memory), room))
-            cells = cells[1]
+                cells = self._room_cells[name] = room_cells(memory, walkable(u, memory), room)
             if cells:  # its nearest walkable seen cell
                 kind, pos = ROOM, min(cells, key=lambda c: (abs(c[0] - u.agent_pos[0]) + abs(c[1] - u.agent_pos[1]), c))
         else:
@@ -256,8 +255,8 @@ class MiniGridDomain:
     def pretrain(self, option, steps: int, seed: int, progress=None) -> int:
         """Pre-train the shared option for about ``steps`` low-level steps (the last trial runs to
         its end) on subgoals it can reach: in layouts drawn from ``seed``, trial after trial toward
-        a target ``connect``-ed to where the agent is (a key, a door, a room, the goal; a locked
-        door with its key in hand), learning from every step (:func:`hilp.agents.solver.run_trial`),
+        a target on a seen way from where the agent is (``connect`` or ``lock``: a key, a door —
+        a locked one too, key in hand or not —, a room, the goal), learning from every step (:func:`hilp.agents.solver.run_trial`),
         a new layout when the episode ends or nothing is reachable. Returns the env steps taken,
         look-arounds included."""
         if steps <= 0:
@@ -274,9 +273,7 @@ class MiniGridDomain:
             if fresh:
                 self.reset(seed=int(rng.integers(2**31)))
                 fresh = False
-            state = self.state()
-            here = self.u.place
-            pool = [g for g in self.subgoals(state) if atom("connect", here, g.args[0]) in state or atom("lock", here, g.args[0]) in state]
+            pool = self._near(self.state())
             if not pool:
                 fresh, idle = True, idle + 1
                 continue
@@ -294,12 +291,18 @@ class MiniGridDomain:
         else any object named in the state, so that a log holds successes and failures."""
         state = self.state()
         offered = self.subgoals(state)
-        here = self.u.place
-        near = [g for g in offered if atom("connect", here, g.args[0]) in state or atom("lock", here, g.args[0]) in state]
+        near = self._near(state, offered)
         pool = near if near and rng.random() < P_NEAR else offered
         if not pool:
             return atom("reach", START)  # nothing seen to reach: a failed attempt
         return pool[int(rng.integers(len(pool)))]
+
+    def _near(self, state: frozenset, offered: Optional[list] = None) -> list:
+        """The offered subgoals the state says lie on a seen way from the agent's place now
+        (``connect``, or ``lock``: a locked door, key in hand or not)."""
+        here = self.u.place
+        offered = self.subgoals(state) if offered is None else offered
+        return [g for g in offered if atom("connect", here, g.args[0]) in state or atom("lock", here, g.args[0]) in state]
 
     @classmethod
     def render_png(cls, world: str, path: str, seed: int = 0) -> None:
