@@ -182,7 +182,7 @@ class MiniGridDomain:
         memory = self.u.memory
         room = memory.room_number(name)
         kind, pos, is_open = None, None, False
-        if room:
+        if room and int(memory.rooms[tuple(int(v) for v in u.agent_pos)]) != room:  # from inside it cannot start
             cells = self._room_cells.get(name)
             if cells is None:
                 cells = self._room_cells[name] = room_cells(memory, walkable(u, memory), room)

@@ -138,6 +138,7 @@ def test_a_room_is_a_place_to_reach_and_look_around_in():
     # ... nor where only the known properties say so (the frontier's offer: no state, what was seen)
     assert atom("reach", "room2") not in d.subgoals(frozenset(), frozenset(a for a in state if a.pred in ("connect", "explored")))
     assert not reach(d, "room2").success  # already there: the oracle has nothing to do
+    assert d.option_input(atom("reach", "room2"))[-1] == 0.0  # ... and the learned option cannot start
     assert reach(d, "goal").success and d.solved
 
 
