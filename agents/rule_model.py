@@ -55,8 +55,9 @@ class ModelConfig:
 def learn_rules(transitions: list, signature: Signature, seed: int, tolerance: float = 0.0) -> RuleFile:
     """The learner's rule file for ``transitions`` (the adapter's one call into ``hilp.learner``)."""
     from hilp.learner.induce import Settings, induce
+    from hilp.learner.target import OPTION_FAILURES
 
-    return induce(transitions, signature, Settings(seed=seed, tolerance=tolerance)).rules
+    return induce(transitions, signature, Settings(seed=seed, tolerance=tolerance, failure_floor=OPTION_FAILURES)).rules
 
 
 class RuleModel:

@@ -31,8 +31,9 @@ from .model import TrainSettings, compress, fit, program
 log = logging.getLogger(__name__)
 
 # Settings.tolerance: failures a body item excludes that are less likely than SIGNIFICANCE to be
-# the option's are the world's; the option is taken to fail at least OPTION_FAILURES of the time,
-# so that one failure alone never is (a clause with a thousand successes and no failure yet).
+# noise (at the clause's own failure rate) are the world's. The ilp agent's rule model takes the
+# option to fail at least OPTION_FAILURES of the time (Settings.failure_floor), so that one failure
+# alone never is the world's (a clause with a thousand successes and no failure yet).
 SIGNIFICANCE = 0.001
 OPTION_FAILURES = 0.01
 
@@ -66,12 +67,14 @@ class Settings:
     holdout: float = 0.0
     # Precondition clauses only: a body item is also dropped when the clause without it derives,
     # beyond what it derived, only negatives that weigh at most this share of the positives it
-    # derives, and no more of them than the option's failures make likely (a binomial tail of at
-    # least SIGNIFICANCE at the clause's own failure rate). A logged failure may be the option's,
-    # not the world's (the noise above): without this, one such failure buys a clause an extra
-    # literal that excludes it. 0 (`hilp induce`): only items that change nothing are dropped.
-    # The ilp agent's rule model uses 0.05.
-    tolerance: float = 0.0
+    # derives, and no more of them than noise makes likely (a binomial tail of at least
+    # SIGNIFICANCE at the clause's own failure rate, at least ``failure_floor``). A logged failure
+    # may be noise, not the world's (the noise above): without this, a few such failures buy a
+    # clause an extra literal that excludes them. A clause that derives no failure has no noise to
+    # forgive: with ``failure_floor`` 0 (`hilp induce`) an item that excludes even one failure
+    # stays. 0: only items that change nothing are dropped.
+    tolerance: float = 0.05
+    failure_floor: float = 0.0  # the ilp agent's rule model: OPTION_FAILURES
     # Processes that ground coverage chunks at once (hilp.logic.workers); `hilp induce` uses every core.
     workers: int = 1
     search: SearchSettings = SearchSettings()
@@ -300,12 +303,12 @@ class TaskLearner:
         added = float(weights[extra][labels[extra] == 0].sum())
         if added > tol * float(weights[got][labels[got] == 1].sum()):
             return False
-        # ... and only as many failures as the option's failures make likely: a binomial tail of
-        # at least SIGNIFICANCE at the clause's own failure rate (Laplace, and at least
-        # OPTION_FAILURES). An item whose excluded examples fail far more often than those it
-        # keeps says something of the world (what the subgoal needs), not of the option.
+        # ... and only as many failures as noise makes likely: a binomial tail of at least
+        # SIGNIFICANCE at the clause's own failure rate (at least ``failure_floor``). An item
+        # whose excluded examples fail far more often than those it keeps says something of the
+        # world (what the subgoal needs), not of the noise.
         kept_failures = float(weights[ids][labels[ids] == 0].sum())
-        rate = max((kept_failures + 1.0) / (float(weights[ids].sum()) + 2.0), OPTION_FAILURES)
+        rate = max(kept_failures / max(float(weights[ids].sum()), 1.0), self.settings.failure_floor)
         return binomial_tail(round(added), round(float(weights[extra].sum())), rate) >= SIGNIFICANCE
 
     def prune_reduced(self, program: list[Chosen]) -> tuple[list[Chosen], int]:
@@ -437,6 +440,7 @@ class TaskLearner:
             if [str(ch.clause) for ch in program] == before and not len(missed):
                 break
         self.widen(progress)
+        self.widen_negatives(progress)
         tried = self.tried[first:]
         best = min(range(len(tried)), key=lambda i: (tried[i][0][0], -i))
         _, program, self.pruned, self.reduced = tried[best]
@@ -480,6 +484,82 @@ class TaskLearner:
                 b = self.refiner.settings
                 self.stopped = f"bounds: max_body={b.max_body}, max_vars={b.max_vars} exhausted with {len(missed)} positive(s) unexplained"
                 return
+
+    def widen_negatives(self, progress: Optional[Callable[[str], None]] = None) -> None:
+        """While the program derives negatives, search again below its wrong clauses and one step
+        above them (:meth:`generalisations`: the right clause may share only part of a wrong one's
+        body), the beam doubling each time, and keep the program the fit then reads only if the
+        examples it no longer derives fail too often to be noise (:meth:`beyond_noise`) and it
+        errs less. The fit runs only when some new candidate is such an improvement on a wrong
+        clause by itself. Stops when no wrong clause is left, nothing new or no such candidate is
+        found (noise, not the search, is what is left), the program is not kept, or the budget
+        ``search_clauses`` is spent; :attr:`stopped` says which, when the program changed.
+
+        Search refines only the most precise clauses of each level, so it misses a right clause
+        whose first literal excludes nothing (``q(Y,T)`` before ``e(T)``) once a wrong
+        clause that derives every positive is found; no positive is missed, so :meth:`widen`
+        does not start.
+        """
+        budget = limits.current().search_clauses
+        spent, beam = 0, self.settings.search.beam
+        while True:
+            _, wrong = self.unexplained()
+            if not wrong or self.stopped.startswith("budget"):
+                return
+            if spent >= budget:
+                self.stopped = f"budget: the limit search_clauses={budget} (raise it with --limit search_clauses=N)"
+                return
+            stats: dict = {}
+            known = set(self.pool)
+            roots = list(wrong) + [g for c in wrong for g in self.generalisations(c)]
+            self.grow(roots, beam=beam, stats=stats)
+            spent += stats["grounded"]
+            beam *= 2
+            fresh = [c for k, c in self.pool.items() if k not in known]
+            if not fresh:
+                return
+            self.update_coverage()
+            labels = self.examples.labels()
+            if not any(self.beyond_noise(self.coverage[str(w)], self.coverage[str(c)]) for w in wrong for c in fresh if (labels[self.coverage[str(c)]] == 1).any()):
+                return
+            before = list(self.program)
+            self.fit()
+            old, now = self._fired(before), self._fired(self.program)
+            if not self.beyond_noise(np.flatnonzero(old), np.flatnonzero(now)):
+                self.program = before
+                self.tried.pop()
+                return
+            gone = round(float(self.examples.weights()[(labels == 0) & old & ~now].sum()))
+            if progress:
+                progress(f"{self.task.target}: beam {beam // 2} near the wrong clauses, {gone} failure(s) fewer derived")
+            self.stopped = f"negatives: {gone} fewer failures derived" + ("; none left" if not self.unexplained()[1] else "")
+
+    def beyond_noise(self, old: np.ndarray, new: np.ndarray) -> bool:
+        """Whether deriving the examples ``new`` instead of ``old`` errs less, and the failures among
+        those ``old`` derives and ``new`` does not are too many to be noise: a binomial tail below
+        SIGNIFICANCE at the failure rate of ``new``'s examples (noise turns successes into
+        failures, so it takes failures away in proportion to what it keeps)."""
+        labels, weights = self.examples.labels(), self.examples.weights()
+        miss = self.settings.miss_cost
+
+        def errors(ids: np.ndarray) -> float:
+            fired = np.zeros(len(labels), dtype=bool)
+            fired[ids] = True
+            return miss * float(weights[(labels == 1) & ~fired].sum()) + float(weights[(labels == 0) & fired].sum())
+
+        if errors(new) >= errors(old):
+            return False
+        gone = np.setdiff1d(old, new)
+        failures = round(float(weights[gone][labels[gone] == 0].sum()))
+        derived = float(weights[new].sum())
+        rate = float(weights[new][labels[new] == 0].sum()) / derived if derived else 0.0
+        return failures > 0 and binomial_tail(failures, round(float(weights[gone].sum())), rate) < SIGNIFICANCE
+
+    def _fired(self, program: Sequence[Chosen]) -> np.ndarray:
+        fired = np.zeros(len(self.examples), dtype=bool)
+        for ch in program:
+            fired[self.coverage[str(ch.clause)]] = True
+        return fired
 
     def result(self) -> TaskResult:
         return TaskResult(
