@@ -11,12 +11,13 @@ cost to a handful of fits per run. An unexplained success (something the rules d
 such as the first lock opened) triggers a fit after ``min_gap`` real episodes; unexplained failures
 alone — often an immature option failing where the rules say the subgoal is achievable, which no
 rule can explain, but also a lock the rules wrongly let through — after a gap that starts at
-``min_gap`` and doubles, up to ``refit_gap``, each time such a fit leaves ``rules.lp`` as it was;
-a fit that changes it starts the gap again. ``rules.lp`` changes with its clauses and with the
-coverage its comments give, which moves as B grows: while the buffer grows and failures stay
-unexplained, the model is re-learnt after nearly every real episode (on lock-chain map chain4,
-seed 1: 72 fits in 72 episodes, about 16 s an episode by the end). A failure from a state in which the same subgoal has
-succeeded is left out of what the learner sees (:meth:`RuleModel.training_set`).
+``min_gap`` and doubles, up to ``refit_gap``, each time such a fit leaves the clauses as they were
+(modulo variable names and body order; the weights and coverage in the comments are renewed either
+way); a fit that changes a clause starts the gap again. (Until the comments stopped counting as a
+change, the model was re-learnt after nearly every real episode while failures stayed unexplained:
+robot navigation's test1, seed 0, 142 fits in 150 episodes, about 20 s an episode.) A failure from
+a state in which the same subgoal has succeeded is left out of what the learner sees
+(:meth:`RuleModel.training_set`).
 
 Predictions (:meth:`RuleModel.predict`) always come from the current ``.lp`` rules through
 :class:`hilp.logic.simulate.Simulator` — never from a Python copy of the dynamics — and are cached
@@ -35,7 +36,7 @@ from typing import Iterable, Optional
 
 from hilp.logic.check import next_state_ok, precondition_ok
 from hilp.logic.fileio import atomic_write_text
-from hilp.logic.rulefile import RuleFile, render, render_keeping, rules_from_text, source_blocks
+from hilp.logic.rulefile import RuleFile, compare_rules, render, render_keeping, rules_from_text, source_blocks
 from hilp.logic.signature import Signature
 from hilp.logic.simulate import Prediction, Query, Simulator
 from hilp.logic.transitions import Transition, transition_from_json
@@ -133,9 +134,13 @@ class RuleModel:
         rules = learn_rules(transitions, self.signature, self.seed + self.fits, self.config.tolerance)
         self.fits += 1
         self.last_fit_episode = episode
-        changed = render(rules) != render(self.rules)
+        # The clauses, modulo variable names and body order: the learner's comments (weights,
+        # coverage counts) change with every fit, and a refit that only renews them has changed
+        # nothing the simulator says.
+        changed = any(a or b for a, b, _ in compare_rules(self.rules, rules).values())
+        if changed or render(rules) != render(self.rules):
+            self._set_rules(rules)  # the comments of the latest fit
         if changed:
-            self._set_rules(rules)
             self.failure_gap = self.config.min_gap
         else:
             self.failure_gap = min(2 * max(self.failure_gap, 1), self.config.refit_gap)
