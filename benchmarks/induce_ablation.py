@@ -83,6 +83,7 @@ def main(argv: list[str]) -> int:
     p.add_argument("--seeds", nargs="+", type=int, default=[0, 1, 2])
     p.add_argument("--transitions", type=int, default=1000)
     p.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=VARIANTS, help="which ways to read the program (default all; trained alone gives a noise sweep)")
+    p.add_argument("--repeat", type=int, default=1, metavar="N", help="learn each log N times and print the least seconds (timings on a shared machine; the rules are the same every time)")
     p.add_argument("--same-candidates", action="store_true", help="ablations read the trained learner's final candidates")
     p.add_argument("--json", type=Path, default=ROOT / "runs" / "induce_ablation.json")
     args = p.parse_args(argv)
@@ -97,14 +98,16 @@ def main(argv: list[str]) -> int:
         for noise in args.noise:
             for seed in args.seeds:
                 log = gen(args.transitions, seed=seed, noise=noise)
-                start = time.perf_counter()
                 settings = Settings(seed=seed, holdout=0.2)
-                if args.same_candidates:
-                    result = induce(log, sig, settings, variants=ablations)
-                    learned = {v: result.rules if v == "trained" else result.variants[v].rules for v in variants}
-                else:
-                    learned = {v: induce(log, sig, replace(settings, choose=v)).rules for v in variants}
-                seconds = time.perf_counter() - start
+                seconds = float("inf")
+                for _ in range(max(1, args.repeat)):
+                    start = time.perf_counter()
+                    if args.same_candidates:
+                        result = induce(log, sig, settings, variants=ablations)
+                        learned = {v: result.rules if v == "trained" else result.variants[v].rules for v in variants}
+                    else:
+                        learned = {v: induce(log, sig, replace(settings, choose=v)).rules for v in variants}
+                    seconds = min(seconds, time.perf_counter() - start)
                 row = {"domain": name, "noise": noise, "seed": seed, "seconds": round(seconds, 1)}
                 for v in variants:
                     rules = learned[v]

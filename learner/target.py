@@ -491,7 +491,8 @@ class TaskLearner:
         body), the beam doubling each time, and keep the program the fit then reads only if the
         examples it no longer derives fail too often to be noise (:meth:`beyond_noise`) and it
         errs less. The fit runs only when some new candidate is such an improvement on a wrong
-        clause by itself. Stops when no wrong clause is left, nothing new or no such candidate is
+        clause on the wrong clause's own examples (what it derives of them against what the wrong
+        clause derives: a more general candidate is not judged by the positives it adds). Stops when no wrong clause is left, nothing new or no such candidate is
         found (noise, not the search, is what is left), the program is not kept, or the budget
         ``search_clauses`` is spent; :attr:`stopped` says which, when the program changed.
 
@@ -511,7 +512,7 @@ class TaskLearner:
                 return
             stats: dict = {}
             known = set(self.pool)
-            roots = list(wrong) + [g for c in wrong for g in self.generalisations(c)]
+            roots = [g for c in wrong for g in self.generalisations(c)]
             self.grow(roots, beam=beam, stats=stats)
             spent += stats["grounded"]
             beam *= 2
@@ -520,7 +521,7 @@ class TaskLearner:
                 return
             self.update_coverage()
             labels = self.examples.labels()
-            if not any(self.beyond_noise(self.coverage[str(w)], self.coverage[str(c)]) for w in wrong for c in fresh if (labels[self.coverage[str(c)]] == 1).any()):
+            if not any(self.beyond_noise(self.coverage[str(w)], np.intersect1d(self.coverage[str(w)], self.coverage[str(c)])) for w in wrong for c in fresh):
                 return
             before = list(self.program)
             self.fit()
