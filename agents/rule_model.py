@@ -7,10 +7,14 @@ against the current rules with the clingo simulator, and when some transition is
 with :func:`hilp.learner.induce.induce` — whose refinement search starts from the most general
 clauses for missed positives and from the program's own clauses for derived negatives, the paper's
 refinement-on-unexplained (Appendix A). Re-learning only when something is unexplained keeps the
-cost to a handful of fits per run. An unexplained success (something the rules do not know yet,
-such as the first lock opened) triggers a fit after ``min_gap`` real episodes; unexplained failures
-alone — often an immature option failing where the rules say the subgoal is achievable, which no
-rule can explain, but also a lock the rules wrongly let through — after a gap that starts at
+cost to a handful of fits per run. A success the rules call unachievable (something they do not
+know yet, such as the first lock opened) triggers a fit after ``min_gap`` real episodes; other
+unexplained transitions alone — failures, often an immature option failing where the rules say
+the subgoal is achievable, which no rule can explain, but also a lock the rules wrongly let
+through; successes whose next state the rules get wrong, often a side effect no rule of the
+signature can say (robot navigation's robot visiting a circle on its way to another: until this
+rule every such success refit the model at once, 52 fits in 116 episodes of test1, seed 1, about
+20 s each) — after a gap that starts at
 ``min_gap`` and doubles, up to ``refit_gap``, each time such a fit leaves the clauses as they were
 (modulo variable names and body order; the weights and coverage in the comments are renewed either
 way); a fit that changes a clause starts the gap again. (Until the comments stopped counting as a
@@ -74,7 +78,7 @@ class RuleModel:
         self.seed = seed
         self.counts: dict = {}  # Transition (without episode/env/line) -> how many times seen
         self.pending = 0  # unexplained transitions since the last fit
-        self.pending_successes = 0  # of which successes (something the rules do not know yet)
+        self.pending_successes = 0  # of which successes the rules call unachievable (something they do not know yet)
         self.fits = 0
         self.last_fit_episode = -(10**9)
         self.failure_gap = config.min_gap  # real episodes a fit for unexplained failures alone waits now
@@ -105,9 +109,9 @@ class RuleModel:
                 new.append(key)
         while len(self.counts) > self.config.max_buffer:
             self.counts.pop(next(iter(self.counts)))
-        bad = self.unexplained(new)
+        bad = self.misjudged(new)
         self.pending += len(bad)
-        self.pending_successes += sum(1 for t in bad if t.success)
+        self.pending_successes += sum(1 for t, p in bad if t.success and not precondition_ok(t, p))
         return len(bad)
 
     def explains(self, t: Transition) -> bool:
@@ -115,9 +119,13 @@ class RuleModel:
 
     def unexplained(self, transitions: Iterable[Transition]) -> list:
         """The transitions the rules get wrong, asked of the simulator as one batch (one grounding)."""
+        return [t for t, _ in self.misjudged(transitions)]
+
+    def misjudged(self, transitions: Iterable[Transition]) -> list:
+        """(transition, prediction) of each transition the rules get wrong (one batch)."""
         transitions = list(transitions)
         predictions = self.simulator.simulate_batch([Query(t.state, t.subgoal, t.next_state) for t in transitions])
-        return [t for t, p in zip(transitions, predictions) if not self._explained(t, p)]
+        return [(t, p) for t, p in zip(transitions, predictions) if not self._explained(t, p)]
 
     def _explained(self, t: Transition, p: Prediction) -> bool:
         return precondition_ok(t, p) and (not t.success or next_state_ok(t, p, self.signature))
