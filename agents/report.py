@@ -12,7 +12,9 @@ baseline agent (same world) divides those means: ``=`` when neither side is cens
 the baseline is (its true mean is larger), ``≥`` when only this group is, no figure when both are.
 
 The plot has one panel per world: the curve of each run (its windowed success against env steps,
-starting at its ``window``-th real episode), averaged over a group's runs with a band of ± one sd
+starting at its ``window``-th real episode; with ``--metric eval``, the paper's form: the success
+rate of its greedy evaluation episodes, ``eval.csv`` of ``hilp train --eval-every``, against the
+env steps of training at each point), averaged over a group's runs with a band of ± one sd
 (clipped to [0, 1]); a run that has ended (its episodes played in fewer steps than another's) stays
 at its last value.
 """
@@ -30,7 +32,7 @@ from typing import Optional
 
 from hilp.logic.errors import InputError
 
-METRICS = ("success", "subtask_success_rate")
+METRICS = ("success", "subtask_success_rate", "eval")
 
 
 @dataclass(frozen=True)
@@ -64,6 +66,7 @@ class RunResult:
     success: list  # 0/1 per real episode
     subtask: list  # subtask success rate after each real episode
     episodes: int  # real episodes the cell was to play
+    evals: list = field(default_factory=list)  # (env steps, greedy evaluation success rate) of eval.csv (hilp train --eval-every)
 
     @property
     def complete(self) -> bool:
@@ -84,6 +87,8 @@ class RunResult:
     def curve(self, c: Criterion, metric: str) -> tuple:
         if metric == "subtask_success_rate":
             return self.steps, self.subtask
+        if metric == "eval":
+            return [x for x, _ in self.evals], [y for _, y in self.evals]
         xs, ys = [], []
         for i in range(c.window - 1, len(self.success)):
             xs.append(self.steps[i])
@@ -124,8 +129,14 @@ def load_runs(dirs: list) -> tuple:
             if not rows:
                 missing.append((str(folder), f"{cell['env']}:{cell['world']}", cell.get("group", cell["name"])))
                 continue
+            evals = []
+            if (folder / "eval.csv").is_file():
+                try:
+                    evals = [(int(r["env_steps"]), float(r["success_rate"])) for r in read_metrics(folder / "eval.csv")]
+                except (KeyError, ValueError, TypeError):
+                    raise InputError(str(folder / "eval.csv"), "not a hilp train evaluation file") from None
             runs.append(RunResult(str(d), cell["dir"], f"{cell['env']}:{cell['world']}", cell.get("group", cell["name"]), int(cell["seed"]),
-                                  [r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows], int(cell["episodes"])))
+                                  [r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows], int(cell["episodes"]), evals))
     return runs, missing
 
 
@@ -272,8 +283,10 @@ def plot(rows: list, c: Criterion, metric: str, stem: Path) -> list:
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7, loc="lower right")
         else:
-            ax.text(0.5, 0.5, f"no run has {c.window} real episodes yet", transform=ax.transAxes, ha="center", fontsize=8, color="grey")
-    axes[0][0].set_ylabel(f"success, last {c.window} real episodes" if metric == "success" else "subtask success rate")
+            ax.text(0.5, 0.5, "no run has an evaluation (hilp train --eval-every)" if metric == "eval" else f"no run has {c.window} real episodes yet",
+                    transform=ax.transAxes, ha="center", fontsize=8, color="grey")
+    label = {"success": f"success, last {c.window} real episodes", "subtask_success_rate": "subtask success rate", "eval": "greedy evaluation success rate"}
+    axes[0][0].set_ylabel(label[metric])
     fig.tight_layout()
     written = []
     for fmt in ("png", "svg"):

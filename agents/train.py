@@ -31,6 +31,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Callable, Optional
 
+import numpy as np
 import torch
 
 from hilp.logic.errors import HilpError, InputError
@@ -44,6 +45,7 @@ log = logging.getLogger(__name__)
 
 COLUMNS = ("episode", "real_episode", "model_episode", "env_steps", "success", "return", "high_steps",
            "subtask_success_rate", "epsilon", "rules", "success_rate_20", "seconds")
+EVAL_COLUMNS = ("real_episode", "env_steps", "success_rate", "episodes", "env_steps_mean", "high_steps_mean", "seconds")
 AGENTS = ("ilp", "hdqn", "sdrl")
 WINDOW = 20
 
@@ -60,6 +62,8 @@ class TrainConfig:
     option: str = "learned"  # low level: learned (the domain's learned option) or oracle (an ablation: agents/oracle_option.py)
     max_env_steps: int = 0  # stop before the next real episode once the run has taken this many env steps (a cap: the run is then censored; 0: none)
     stop_at: float = 0.0  # stop before --episodes once the success rate over the last 20 real episodes reaches this, after 20 of them (benchmarks that need only the env steps to it; 0: play every episode)
+    eval_every: int = 0  # every this many real episodes, greedy evaluation episodes (hilp eval) into eval.csv; their steps are not counted (0: none)
+    eval_episodes: int = 32  # ... this many of them, from the same seeded resets every time
 
 
 def make_agent(cfg: TrainConfig, agent_cfg: AgentConfig, ilp_cfg=None, rules_path: Optional[str] = None, domain_settings=None, sdrl_cfg=None):
@@ -177,12 +181,55 @@ class Run:
         _truncate_lines(self.log_path, self.transitions)
         self.episode_log.resume(self.agent.real_episodes, self.rows - self.agent.real_episodes)
         _trim_rule_changes(self.changes_path, self.agent.real_episodes)
+        if self.eval_path.exists():  # points evaluated after the checkpoint's episode are played again
+            rows = [r for r in read_metrics(self.eval_path) if int(r["real_episode"]) <= self.agent.real_episodes]
+            self._write_eval(rows)
         self._rules_before = self.agent.current_rules()
         log.info("resumed %s after real episode %d", self.out, self.agent.real_episodes)
 
     @property
     def changes_path(self) -> Path:
         return self.out / "rule-changes.txt"
+
+    @property
+    def eval_path(self) -> Path:
+        return self.out / "eval.csv"
+
+    def _write_eval(self, rows: list) -> None:
+        with atomic_open(self.eval_path) as h:
+            w = csv.DictWriter(h, fieldnames=EVAL_COLUMNS, lineterminator="\n")
+            w.writeheader()
+            w.writerows(rows)
+
+    def _evaluate_due(self) -> None:
+        """The paper's form of a learning curve: at every ``eval_every``-th real episode,
+        ``eval_episodes`` greedy episodes of the agent as checkpointed (:func:`evaluate.evaluate`:
+        rebuilt from the run folder, afresh for each, nothing learned), their success rate a row of
+        ``eval.csv`` beside the env steps of training so far. Their own steps are not counted and
+        training goes on as it would without them (tested): the agents draw from generators of
+        their own, and the global random states that rebuilding them reseeds are put back."""
+        n = self.cfg.eval_every
+        if not n or self.agent.real_episodes == 0 or self.agent.real_episodes % n:
+            return
+        rows = read_metrics(self.eval_path) if self.eval_path.exists() else []
+        if any(int(r["real_episode"]) == self.agent.real_episodes for r in rows):
+            return
+        import random
+
+        from .evaluate import evaluate
+
+        states = (torch.random.get_rng_state(), np.random.get_state(), random.getstate())
+        t0 = time.perf_counter()
+        try:
+            ev = evaluate(self.out, None, self.cfg.eval_episodes, seed=self.cfg.seed)
+        finally:
+            torch.random.set_rng_state(states[0])
+            np.random.set_state(states[1])
+            random.setstate(states[2])
+        rows.append({"real_episode": self.agent.real_episodes, "env_steps": self.agent.env_steps, "success_rate": f"{ev.success_rate:.4f}",
+                     "episodes": len(ev.episodes), "env_steps_mean": f"{ev.mean('env_steps'):.1f}", "high_steps_mean": f"{ev.mean('high_steps'):.2f}",
+                     "seconds": f"{time.perf_counter() - t0:.2f}"})
+        self._write_eval(rows)
 
     def _write_rules(self) -> None:
         text = self.agent.rules_text()
@@ -278,6 +325,7 @@ class Run:
     def train(self, progress: Optional[Callable[["Run"], None]] = None, stop_after: Optional[int] = None) -> None:
         """Play real episodes until ``cfg.episodes`` (or ``stop_after`` more, for tests)."""
         played = 0
+        self._evaluate_due()  # a point a killed run had not evaluated yet
         while self.agent.real_episodes < self.cfg.episodes and not self.reached_stop and not self.reached_cap:
             if stop_after is not None and played >= stop_after:
                 return
@@ -287,6 +335,7 @@ class Run:
             self._log(results, self.seconds)
             self._write_rules()
             self._checkpoint()
+            self._evaluate_due()
             played += 1
             if self.agent.real_episodes % self.cfg.curve_every == 0 or self.agent.real_episodes == self.cfg.episodes or self.reached_stop or self.reached_cap:
                 plot_curve(self.metrics_path, self.out / "curve.png", f"{self.cfg.agent} on {self.cfg.env}:{self.cfg.world}, seed {self.cfg.seed}{oracle_label(self.cfg.option, True)}")

@@ -19,6 +19,7 @@ examples:
   hilp report runs/room --baseline hdqn --baseline sdrl
   hilp report runs/room runs/room-transfer --world test1 --world test2 --baseline ilp
   hilp report runs/room-subtasks --metric subtask_success_rate
+  hilp report runs/nav --metric eval            # runs trained with --eval-every 10
   hilp report runs/room --criterion 0.8@10 --out runs/room/report-80
 """
 
@@ -31,7 +32,7 @@ def add_arguments(p) -> None:
     p.add_argument("--baseline", action="append", default=[], metavar="AGENT", help="an agent (a cell name, as the table shows it) whose mean the others are divided by (repeatable: a column each)")
     p.add_argument("--world", action="append", default=[], metavar="WORLD", help="only these worlds, as ENV:WORLD or WORLD (repeatable; default all)")
     p.add_argument("--agent", action="append", default=[], metavar="AGENT", help="only these agents (repeatable; default all)")
-    p.add_argument("--metric", choices=METRICS, default="success", help="what the plot shows (default success, windowed)")
+    p.add_argument("--metric", choices=METRICS, default="success", help="what the plot shows: success (windowed over the real episodes, the default), subtask_success_rate, or eval (the greedy evaluation episodes of runs trained with --eval-every: the paper's form)")
     p.add_argument("--out", "-o", metavar="DIR", help="where the files go (default: the first DIR)")
 
 

@@ -65,6 +65,8 @@ def add_arguments(p) -> None:
     p.add_argument("--resume", action="store_true", help="continue the run in DIR from its last checkpoint")
     p.add_argument("--max-env-steps", type=at_least(0), default=0, metavar="N", help="stop before the next real episode once the run has taken N env steps, pre-training included (a cap: such a run is a bound; default 0: none)")
     p.add_argument("--stop-at", type=between(0.0, 1.0), default=0.0, metavar="RATE", help="stop before --episodes once the success rate over the last 20 real episodes reaches RATE (0 to 1), after 20 of them: for benchmarks that need only the env steps to it (default 0: play every episode)")
+    p.add_argument("--eval-every", type=at_least(0), default=0, metavar="N", help="every N real episodes, greedy evaluation episodes of the agent as checkpointed (as hilp eval plays them) into DIR/eval.csv: the paper's form of a learning curve; their steps are not counted and training goes on as without them (default 0: none)")
+    p.add_argument("--eval-episodes", type=at_least(1), default=32, metavar="M", help="evaluation episodes at each --eval-every point, from the same seeded resets every time (default 32)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     from hilp.agents.runlog import config_action
 
@@ -116,7 +118,8 @@ def run(args) -> int:
             name = Path(given).name
             if name in ("rules.lp", "rule-changes.txt", "transitions.jsonl", "metrics.csv", "checkpoint.json", "curve.png") or name.startswith("checkpoint-"):
                 raise OutputError(f"{given}: is an input, and the run in {args.out} writes its {name}; choose another --out")
-    cfg = TrainConfig(env=args.env, world=world, agent=args.agent, episodes=args.episodes, seed=args.seed, from_run=args.from_run, option=args.option, stop_at=args.stop_at, max_env_steps=args.max_env_steps)
+    cfg = TrainConfig(env=args.env, world=world, agent=args.agent, episodes=args.episodes, seed=args.seed, from_run=args.from_run, option=args.option, stop_at=args.stop_at, max_env_steps=args.max_env_steps,
+                      eval_every=args.eval_every, eval_episodes=args.eval_episodes)
     agent_cfg = config_from_arguments(args, AgentConfig, "")
     ilp_cfg = config_from_arguments(args, ILPConfig, "ilp")
     sdrl_cfg = config_from_arguments(args, SDRLConfig, "sdrl")
@@ -136,7 +139,7 @@ def run(args) -> int:
     run.start(args.resume)
     if fresh or not (Path(args.out) / "config.json").exists():
         local = lambda p: str(Path(p).resolve()) if p is not None and Path(p).exists() else p  # noqa: E731 (files: absolute, so the config works from anywhere)
-        top = {"env": cfg.env, "world": local(cfg.world), "agent": cfg.agent, "episodes": cfg.episodes, "seed": cfg.seed, "rules": local(args.rules), "from": local(args.from_run), "option": cfg.option, "stop-at": cfg.stop_at, "max-env-steps": cfg.max_env_steps}
+        top = {"env": cfg.env, "world": local(cfg.world), "agent": cfg.agent, "episodes": cfg.episodes, "seed": cfg.seed, "rules": local(args.rules), "from": local(args.from_run), "option": cfg.option, "stop-at": cfg.stop_at, "max-env-steps": cfg.max_env_steps, "eval-every": cfg.eval_every, "eval-episodes": cfg.eval_episodes}
         runlog.write_config(args.out, runlog.resolved(top, [("", agent_cfg), ("ilp", ilp_cfg), ("sdrl", sdrl_cfg), (_prefix(args.env), settings)]))
     bar = None
     if not args.no_progress:
