@@ -486,20 +486,19 @@ class TaskLearner:
                 return
 
     def widen_negatives(self, progress: Optional[Callable[[str], None]] = None) -> None:
-        """While the program derives negatives, search again below its wrong clauses and one step
-        above them (:meth:`generalisations`: the right clause may share only part of a wrong one's
-        body), the beam doubling each time, and keep the program the fit then reads only if the
-        examples it no longer derives fail too often to be noise (:meth:`beyond_noise`) and it
-        errs less. The fit runs only when some new candidate is such an improvement on a wrong
-        clause on the wrong clause's own examples (what it derives of them against what the wrong
-        clause derives: a more general candidate is not judged by the positives it adds). Stops when no wrong clause is left, nothing new or no such candidate is
-        found (noise, not the search, is what is left), the program is not kept, or the budget
+        """While the program derives negatives, search again from one step above its wrong clauses
+        (:meth:`generalisations`: the right clause may share only part of a wrong one's body; the
+        rounds have refined the wrong clauses themselves), the beam doubling each time. The weights
+        are trained again only when some new candidate improves on a wrong clause beyond noise
+        (:meth:`beyond_noise`) on that clause's own examples (a more general candidate is not judged
+        by the positives it adds), and the program they say is kept only if it improves so on the
+        one before. Stops when no wrong clause is left, nothing new or no such candidate is found
+        (noise, not the search, is what is left), the program is not kept, or the budget
         ``search_clauses`` is spent; :attr:`stopped` says which, when the program changed.
 
         Search refines only the most precise clauses of each level, so it misses a right clause
-        whose first literal excludes nothing (``q(Y,T)`` before ``e(T)``) once a wrong
-        clause that derives every positive is found; no positive is missed, so :meth:`widen`
-        does not start.
+        whose first literal excludes nothing (``q(Y,T)`` before ``e(T)``) once a wrong clause that
+        derives every positive is found; no positive is missed, so :meth:`widen` does not start.
         """
         budget = limits.current().search_clauses
         spent, beam = 0, self.settings.search.beam
@@ -520,7 +519,6 @@ class TaskLearner:
             if not fresh:
                 return
             self.update_coverage()
-            labels = self.examples.labels()
             if not any(self.beyond_noise(self.coverage[str(w)], np.intersect1d(self.coverage[str(w)], self.coverage[str(c)])) for w in wrong for c in fresh):
                 return
             before = list(self.program)
@@ -530,6 +528,7 @@ class TaskLearner:
                 self.program = before
                 self.tried.pop()
                 return
+            labels = self.examples.labels()
             gone = round(float(self.examples.weights()[(labels == 0) & old & ~now].sum()))
             if progress:
                 progress(f"{self.task.target}: beam {beam // 2} near the wrong clauses, {gone} failure(s) fewer derived")

@@ -34,7 +34,7 @@ from hilp.logic.refinement import PRECONDITION, Refiner
 from hilp.logic.resources import shipped
 from hilp.logic.rulefile import load_rules
 from hilp.logic.signature import Signature
-from hilp.logic.terms import atom
+from hilp.logic.terms import Clause, atom
 from hilp.logic.transitions import Transition, transition_from_json
 
 DATA = Path(__file__).resolve().parent / "data" / "chain-known-properties.jsonl.gz"
@@ -130,3 +130,30 @@ def test_a_refit_for_failures_alone_waits_twice_as_long_each_time_it_changes_not
     fewer = replace(reference, precondition=reference.precondition[:1])
     monkeypatch.setattr(rule_model, "learn_rules", lambda ts, sig, seed, tol: fewer)
     assert model.update(47) and model.failure_gap == 1  # rules changed: the next refit may come at once
+
+
+def test_a_refit_that_renews_only_the_comments_changes_nothing(monkeypatch):
+    """The learner's comments (weights, coverage counts) move with every fit; the clauses are what
+    count, modulo variable names and body order: the gap doubles, and the text shows the new comments."""
+    reference = load_rules(shipped("room", "reference.lp"), SIG)
+    model = RuleModel(SIG, reference, ModelConfig(min_gap=1, refit_gap=8), ignore=frozenset({"visited"}))
+    model.add(chain_log())
+    renamed = [Clause(c.head, tuple(reversed(c.body)), f"weight 0.50; fit {k}") for k, c in enumerate(reference.precondition)]
+    commented = replace(reference, precondition=tuple(renamed))
+    monkeypatch.setattr(rule_model, "learn_rules", lambda ts, sig, seed, tol: commented)
+    assert not model.update(1) and model.failure_gap == 2
+    assert "% weight 0.50; fit 0" in model.text
+    assert not model.update(3) and model.failure_gap == 4
+
+
+def test_only_a_success_the_rules_call_unachievable_refits_at_once():
+    """A success whose next state holds an event no rule says (a side effect) is unexplained, but
+    the rules knew it could succeed: it waits the failure gap like a failure."""
+    reference = load_rules(shipped("room", "reference.lp"), SIG)
+    model = RuleModel(SIG, reference, ModelConfig(min_gap=1, refit_gap=8), ignore=frozenset({"visited"}))
+    here = [("reach_room", 1), ("connect", 1, 2)]
+    side = Transition(state(*here), atom("reach_room", 2), state(("reach_room", 2), ("connect", 1, 2), ("visited", 2), ("has_key_color", "red")), True)
+    assert model.add([side]) == 1 and model.pending_successes == 0
+    locked = [("reach_room", 1), ("lock", 1, 2, "red")]  # no key: the reference says it fails
+    blocked = Transition(state(*locked), atom("reach_room", 2), state(("reach_room", 2), ("lock", 1, 2, "red"), ("visited", 2)), True)
+    assert model.add([blocked]) == 1 and model.pending_successes == 1
