@@ -67,10 +67,11 @@ class RunResult:
     subtask: list  # subtask success rate after each real episode
     episodes: int  # real episodes the cell was to play
     evals: list = field(default_factory=list)  # (env steps, greedy evaluation success rate) of eval.csv (hilp train --eval-every)
+    stopped: bool = False  # its checkpoint says it ended before its episodes (--stop-at, --max-env-steps)
 
     @property
     def complete(self) -> bool:
-        return len(self.steps) >= self.episodes
+        return self.stopped or len(self.steps) >= self.episodes
 
     @property
     def first_success(self) -> Optional[int]:
@@ -99,6 +100,7 @@ class RunResult:
 def load_runs(dirs: list) -> tuple:
     """(runs, missing): every cell of the sweeps in ``dirs`` that has logged a real episode, and
     (folder, world, group) of those that have not — the cells of ``sweep.json`` and of every ``cell.json`` below DIR."""
+    from .sweep_config import finished
     from .train import read_metrics
 
     runs, missing = [], []
@@ -136,7 +138,8 @@ def load_runs(dirs: list) -> tuple:
                 except (KeyError, ValueError, TypeError):
                     raise InputError(str(folder / "eval.csv"), "not a hilp train evaluation file") from None
             runs.append(RunResult(str(d), cell["dir"], f"{cell['env']}:{cell['world']}", cell.get("group", cell["name"]), int(cell["seed"]),
-                                  [r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows], int(cell["episodes"]), evals))
+                                  [r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows], int(cell["episodes"]), evals,
+                                  finished(folder, int(cell["episodes"]))))
     return runs, missing
 
 
@@ -223,7 +226,7 @@ def markdown(rows: list, c: Criterion, baselines: tuple, missing: list) -> str:
                 line += " no bound (both censored) |" if v is None else f" {rel} {v:.2f} |"
         lines.append(line)
     if any(not r.complete for row in rows for r in row.runs):
-        lines += ["", "Unfinished runs (still running or stopped) are included with the episodes they logged."]
+        lines += ["", "Unfinished runs (still running, or killed) are included with the episodes they logged."]
     if missing:
         names = [m[0] for m in missing]
         lines += ["", f"{len(names)} cells have no episode yet: " + ", ".join(names[:6]) + (" ..." if len(names) > 6 else "")]

@@ -119,3 +119,15 @@ def test_bad_arguments_are_one_line_and_exit_2(sweep, argv, says, capsys):
 def test_a_folder_that_is_no_sweep_is_refused(tmp_path, capsys):
     assert main(["report", str(tmp_path)]) == 2
     assert f"{tmp_path}: not a sweep folder" in capsys.readouterr().err
+
+
+def test_a_run_stopped_at_the_criterion_is_not_unfinished(tmp_path, capsys):
+    root = make_sweep(tmp_path / "s", {("train", "ilp", 0): (ILP1, 100), ("train", "ilp", 1): (ILP1, 100)})
+    index = json.loads((root / "sweep.json").read_text())
+    for c in index["cells"]:
+        c["episodes"] = 150  # they played 30: one stopped there (--stop-at), the other was killed
+    (root / "sweep.json").write_text(json.dumps(index))
+    (root / "room-train/ilp/seed-0/checkpoint.json").write_text(json.dumps({"stopped": True, "agent": {"real_episodes": 30}}))
+    assert main(["report", str(root)]) == 0
+    out = capsys.readouterr().out
+    assert "2/2 (1 unfinished)" in out
