@@ -510,17 +510,21 @@ class TaskLearner:
                 self.stopped = f"budget: the limit search_clauses={budget} (raise it with --limit search_clauses=N)"
                 return
             stats: dict = {}
-            known = set(self.pool)
             roots = [g for c in wrong for g in self.generalisations(c)]
-            self.grow(roots, beam=beam, stats=stats)
+            self.examples.sync()
+            where = self.sample()
+            found = search(self.refiner, roots, self.examples, where, replace(self.settings.search, beam=beam), refine=self.refine, stats=stats)
             spent += stats["grounded"]
             beam *= 2
-            fresh = [c for k, c in self.pool.items() if k not in known]
-            if not fresh:
+            fresh = [c for c in found if str(c.clause) not in self.pool]
+            # Judged on the search's worlds first, where each candidate's examples are known
+            # exactly: only a promising one is grounded on every world and trained on.
+            on = np.flatnonzero(np.isin(np.asarray(self.examples.world, dtype=np.int64), where))
+            mine = {str(w): np.intersect1d(self.coverage[str(w)], on) for w in wrong}
+            if not any(self.beyond_noise(mine[str(w)], np.intersect1d(mine[str(w)], c.ids)) for w in wrong for c in fresh):
                 return
+            self.add([c.clause for c in fresh])
             self.update_coverage()
-            if not any(self.beyond_noise(self.coverage[str(w)], np.intersect1d(self.coverage[str(w)], self.coverage[str(c)])) for w in wrong for c in fresh):
-                return
             before = list(self.program)
             self.fit()
             old, now = self._fired(before), self._fired(self.program)
