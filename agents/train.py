@@ -182,8 +182,7 @@ class Run:
         self.episode_log.resume(self.agent.real_episodes, self.rows - self.agent.real_episodes)
         _trim_rule_changes(self.changes_path, self.agent.real_episodes)
         if self.eval_path.exists():  # points evaluated after the checkpoint's episode are played again
-            rows = [r for r in read_metrics(self.eval_path) if int(r["real_episode"]) <= self.agent.real_episodes]
-            self._write_eval(rows)
+            self._write_eval([r for r in self._read_eval() if int(r["real_episode"]) <= self.agent.real_episodes])
         self._rules_before = self.agent.current_rules()
         log.info("resumed %s after real episode %d", self.out, self.agent.real_episodes)
 
@@ -194,6 +193,18 @@ class Run:
     @property
     def eval_path(self) -> Path:
         return self.out / "eval.csv"
+
+    def _read_eval(self) -> list:
+        """The rows of ``eval.csv`` (none when it is missing); a file that is not one is an InputError."""
+        if not self.eval_path.exists():
+            return []
+        try:
+            rows = read_metrics(self.eval_path)
+            for r in rows:
+                int(r["real_episode"])
+        except (KeyError, ValueError, TypeError, csv.Error):
+            raise InputError(str(self.eval_path), f"not a hilp train evaluation file (columns {', '.join(EVAL_COLUMNS)}); move it away to resume") from None
+        return rows
 
     def _write_eval(self, rows: list) -> None:
         with atomic_open(self.eval_path) as h:
@@ -211,7 +222,7 @@ class Run:
         n = self.cfg.eval_every
         if not n or self.agent.real_episodes == 0 or self.agent.real_episodes % n:
             return
-        rows = read_metrics(self.eval_path) if self.eval_path.exists() else []
+        rows = self._read_eval()
         if any(int(r["real_episode"]) == self.agent.real_episodes for r in rows):
             return
         import random

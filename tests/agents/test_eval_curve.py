@@ -79,3 +79,13 @@ def test_robot_navigation_training_is_as_without_evaluation(small_layout, tmp_pa
         outs.append(out)
     assert [r["real_episode"] for r in rows(outs[1] / "eval.csv")] == ["2", "4"]
     assert same_training(*outs)
+
+
+def test_a_broken_eval_file_is_a_clear_error_on_resume(tmp_path, capsys):
+    run = train(tmp_path, "run", "--eval-every", "2", "--eval-episodes", "2", episodes=2)
+    (run / "eval.csv").write_text("episode;rate\n1;x\n")
+    capsys.readouterr()
+    assert main(["train", "--map", str(tmp_path / "open.txt"), "--agent", "ilp", "--episodes", "4", "--seed", "2", "--out", str(run), "--resume",
+                 "--eval-every", "2", "--eval-episodes", "2", *FAST]) == 2
+    err = capsys.readouterr().err
+    assert "eval.csv" in err and "not a hilp train evaluation file" in err and "Traceback" not in err
