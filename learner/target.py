@@ -4,7 +4,8 @@
 candidates by data-driven refinement on a sample of the worlds (:mod:`.candidates`), coverage of
 every candidate on all worlds (:mod:`.coverage`), slot weights by torch (:mod:`.model`), the crisp
 program read from them, pruned and reduced (:mod:`.extract`); then rounds of refinement on what it
-gets wrong, and a widened search while positives stay missed. docs/induce.md.
+gets wrong, a widened search while positives stay missed, and a search past wrong clauses whose
+failures are more than noise makes. docs/induce.md.
 """
 
 from __future__ import annotations
