@@ -101,7 +101,7 @@ def load_runs(dirs: list) -> tuple:
     """(runs, missing): every cell of the sweeps in ``dirs`` that has logged a real episode, and
     (folder, world, group) of those that have not — the cells of ``sweep.json`` and of every ``cell.json`` below DIR."""
     from .sweep_config import finished
-    from .train import read_metrics
+    from .train import read_eval, read_metrics
 
     runs, missing = [], []
     for d in dirs:
@@ -133,10 +133,7 @@ def load_runs(dirs: list) -> tuple:
                 continue
             evals = []
             if (folder / "eval.csv").is_file():
-                try:
-                    evals = [(int(r["env_steps"]), float(r["success_rate"])) for r in read_metrics(folder / "eval.csv")]
-                except (KeyError, ValueError, TypeError):
-                    raise InputError(str(folder / "eval.csv"), "not a hilp train evaluation file") from None
+                evals = [(int(r["env_steps"]), float(r["success_rate"])) for r in read_eval(folder / "eval.csv")]
             runs.append(RunResult(str(d), cell["dir"], f"{cell['env']}:{cell['world']}", cell.get("group", cell["name"]), int(cell["seed"]),
                                   [r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows], int(cell["episodes"]), evals,
                                   finished(folder, int(cell["episodes"]))))

@@ -195,16 +195,7 @@ class Run:
         return self.out / "eval.csv"
 
     def _read_eval(self) -> list:
-        """The rows of ``eval.csv`` (none when it is missing); a file that is not one is an InputError."""
-        if not self.eval_path.exists():
-            return []
-        try:
-            rows = read_metrics(self.eval_path)
-            for r in rows:
-                int(r["real_episode"])
-        except (KeyError, ValueError, TypeError, csv.Error):
-            raise InputError(str(self.eval_path), f"not a hilp train evaluation file (columns {', '.join(EVAL_COLUMNS)}); move it away to resume") from None
-        return rows
+        return read_eval(self.eval_path) if self.eval_path.exists() else []
 
     def _write_eval(self, rows: list) -> None:
         with atomic_open(self.eval_path) as h:
@@ -462,6 +453,18 @@ def _truncate_lines(path: Path, keep: int) -> None:
         raise HilpError(f"{path}: holds {len(lines)} lines, the checkpoint expects at least {keep}")
     if len(lines) > keep:
         atomic_write_text(path, "".join(lines[:keep]))
+
+
+def read_eval(path) -> list:
+    """The rows of an ``eval.csv`` (``hilp train --eval-every``), checked: a file that is not one is
+    an InputError naming it."""
+    try:
+        rows = read_metrics(path)
+        for r in rows:
+            int(r["real_episode"]), int(r["env_steps"]), float(r["success_rate"])
+    except (KeyError, ValueError, TypeError, csv.Error):
+        raise InputError(str(path), f"not a hilp train evaluation file (the columns hilp train --eval-every writes: {', '.join(EVAL_COLUMNS)})") from None
+    return rows
 
 
 def read_metrics(path) -> list:

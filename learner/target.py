@@ -154,14 +154,17 @@ class TaskLearner:
 
     def grow(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None, all_children: int = 0, beam: Optional[int] = None, stats: Optional[dict] = None) -> int:
         """Search from ``roots`` (focused on ``focus`` positives); returns how many clauses are new."""
+        found, _ = self._search(roots, focus, all_children, beam, stats)
+        return self.add([c.clause for c in found])
+
+    def _search(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None, all_children: int = 0, beam: Optional[int] = None, stats: Optional[dict] = None) -> tuple[list, list[int]]:
+        """(the candidates a search from ``roots`` finds, each with its examples on the worlds
+        searched; those worlds), nothing added to the pool."""
         self.examples.sync()
         must = np.asarray(self.examples.world)[focus].tolist() if focus is not None and len(focus) else ()
         settings = self.settings.search if beam is None else replace(self.settings.search, beam=beam)
-        found = search(self.refiner, roots, self.examples, self.sample(must), settings, focus, refine=self.refine, all_children=all_children, stats=stats)
-        new = [c.clause for c in found if str(c.clause) not in self.pool]
-        for c in new:
-            self.pool[str(c)] = c
-        return len(new)
+        where = self.sample(must)
+        return search(self.refiner, roots, self.examples, where, settings, focus, refine=self.refine, all_children=all_children, stats=stats), where
 
     def add(self, clauses: Sequence[Clause]) -> int:
         """Add ``clauses`` to the candidates; returns how many are new."""
@@ -401,14 +404,8 @@ class TaskLearner:
     def unexplained(self) -> tuple[np.ndarray, list[Clause]]:
         """(ids of positives the program misses, the program's clauses that derive negatives)."""
         labels = self.examples.labels()
-        fired = np.zeros(len(labels), dtype=bool)
-        wrong = []
-        for ch in self.program:
-            ids = self.coverage[str(ch.clause)]
-            fired[ids] = True
-            if (labels[ids] == 0).any():
-                wrong.append(ch.clause)
-        return np.flatnonzero((labels == 1) & ~fired), wrong
+        wrong = [ch.clause for ch in self.program if (labels[self.coverage[str(ch.clause)]] == 0).any()]
+        return np.flatnonzero((labels == 1) & ~self._fired(self.program)), wrong
 
     def learn(self, progress: Optional[Callable[[str], None]] = None) -> list[Chosen]:
         """First search and fit, then bounded rounds of refinement on what stays unexplained.
@@ -511,10 +508,7 @@ class TaskLearner:
                 self.stopped = f"budget: the limit search_clauses={budget} (raise it with --limit search_clauses=N)"
                 return
             stats: dict = {}
-            roots = [g for c in wrong for g in self.generalisations(c)]
-            self.examples.sync()
-            where = self.sample()
-            found = search(self.refiner, roots, self.examples, where, replace(self.settings.search, beam=beam), refine=self.refine, stats=stats)
+            found, where = self._search([g for c in wrong for g in self.generalisations(c)], beam=beam, stats=stats)
             spent += stats["grounded"]
             beam *= 2
             fresh = [c for c in found if str(c.clause) not in self.pool]
