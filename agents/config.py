@@ -18,13 +18,17 @@ from functools import lru_cache
 
 @lru_cache(maxsize=None)
 def field_comments(cls) -> dict:
-    """``{field: comment}`` for the fields of a dataclass whose line ends in ``# comment``."""
+    """``{field: comment}`` for the fields of a dataclass whose line ends in ``# comment``; a
+    field a subclass redeclares without a comment keeps its base class's."""
+    out = {}
+    for base in reversed(cls.__mro__[1:]):
+        if dataclasses.is_dataclass(base):
+            out.update(field_comments(base))
     try:
         source = textwrap.dedent(inspect.getsource(cls))
     except (OSError, TypeError):
-        return {}
+        return out
     lines = source.splitlines()
-    out = {}
     for node in ast.walk(ast.parse(source)):
         if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
             line = lines[node.lineno - 1]

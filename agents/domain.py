@@ -41,6 +41,7 @@ class Step(NamedTuple):
     success: bool  # the subgoal holds after the step
     blocked: bool = False  # the trial ended where the subgoal cannot hold (a shut door reached): no retry from the saved world
     frames: int = 1  # env steps the step took: more where the domain acts on after the option's action (a look-around)
+    shaping: float = 0.0  # added to the option's intrinsic reward when it learns from the step (potential-based shaping, Ng et al. 1999); not the environment's reward
 
 
 @runtime_checkable

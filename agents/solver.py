@@ -76,7 +76,7 @@ def run_trial(domain: Domain, subgoal: Atom, policy: Policy, budget: int, rng: n
         ret += step.reward
         x2 = domain.option_input(subgoal) if reads else None
         if learn:
-            policy.observe(x, a, policy.eta if step.success else step.reward, x2, step.ended, steps >= budget and not step.ended, rng)
+            policy.observe(x, a, policy.eta if step.success else step.reward + step.shaping, x2, step.ended, steps >= budget and not step.ended, rng)
             actions.append(a)
         if step.ended:
             success, blocked = step.success, step.blocked

@@ -245,3 +245,23 @@ def test_show_writes_negation_and_comparisons_as_symbols(cli, tmp_path):
     assert rc == 0, err
     assert "  1: reach_room(Y) ← cur_act(X,Y) ∧ connect(X,Y) ∧ ¬visited(Y)" in out.splitlines()
     assert "Effects:" in out and "  (none)" in out
+
+
+def test_a_domain_option_flag_sets_the_domain_dqn_and_keeps_the_base_help(capsys):
+    """Settings flags come from the dataclasses: a MiniGrid option field redeclared with another
+    default shows that default and the base class's help text; the flag reaches the option."""
+    pytest.importorskip("minigrid")
+    import argparse
+
+    from hilp.agents.config import add_config_arguments, config_from_arguments, field_comments
+    from hilp.agents.domains.minigrid import MiniGridOptionConfig, MiniGridSettings
+    from hilp.agents.options import OptionConfig
+
+    assert field_comments(MiniGridOptionConfig)["eps_end"] == field_comments(OptionConfig)["eps_end"]
+    assert field_comments(MiniGridOptionConfig)["hidden"].startswith("units in each")
+    p = argparse.ArgumentParser()
+    add_config_arguments(p, MiniGridSettings, "minigrid")
+    text = p.format_help()
+    assert "--minigrid-option-hidden" in text and "(default 128)" in text and "option ε after eps_steps" in text
+    got = config_from_arguments(p.parse_args(["--minigrid-option-hidden", "64", "--minigrid-shaping", "0"]), MiniGridSettings, "minigrid")
+    assert got.option.hidden == 64 and got.option.lr == MiniGridOptionConfig.lr and got.shaping == 0.0

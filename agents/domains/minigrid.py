@@ -26,7 +26,7 @@ episode (:meth:`MiniGridDomain.pretrain`). Not yet here: hindsight relabelling.
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 from typing import Optional
@@ -38,6 +38,7 @@ try:
     import hilp.envs.minigrid as _minigrid_envs
 except ImportError as _err:  # the optional extra is missing: the registry reports this line
     raise ImportError(str(_err)) from None
+from hilp.agents.option_config import OptionConfig
 from hilp.envs.minigrid.labels import KINDS, ROOM, START, room_cells, walkable
 from hilp.envs.minigrid.oracle import plan
 from hilp.logic.errors import InputError
@@ -65,8 +66,26 @@ P_NEAR = 0.8  # hilp record: a subgoal the agent can reach now with this probabi
 
 
 @dataclass(frozen=True)
+class MiniGridOptionConfig(OptionConfig):
+    """The learned option's DQN on MiniGrid: :class:`OptionConfig`'s fields, sized for a 7×7×3 view
+    of walls, doors and objects (the room domain's 32 units and per-step updates learn almost
+    nothing here: docs/minigrid.md, Options)."""
+
+    hidden: int = 128  # units in each of the option network's two hidden layers
+    lr: float = 1e-3  # Adam learning rate of the option network
+    buffer: int = 100000  # replay capacity, low-level transitions
+    batch: int = 64  # minibatch of one DQN update
+    train_every: int = 4  # low-level steps between DQN updates
+    target_every: int = 250  # DQN updates between target-network copies
+    eps_steps: int = 20000  # low-level steps over which the option's ε decays linearly
+
+
+@dataclass(frozen=True)
 class MiniGridSettings:
     budget: int = 40  # low-level steps one trial of the option may take (a room of DoorKey-8x8 is crossed in under 20)
+    shaping: float = 0.5  # the learned option's shaping reward per grid step it comes nearer its target (potential-based: what it gains it loses going back); 0 turns it off
+    doubted_trials: int = 1  # trials, instead of K, of an attempt the agent doubts: its rules say it fails, or the subtask's recent trials all failed after more than N attempts (0: K)
+    option: MiniGridOptionConfig = field(default_factory=MiniGridOptionConfig)  # the learned option's DQN (on MiniGrid these take the place of hilp train's --option-*)
 
 
 def can_start(x: np.ndarray) -> bool:
@@ -104,7 +123,6 @@ class MiniGridDomain:
     ignore = ()
     fixed_world = False  # MiniGrid draws a new layout every episode
     record_budget = 200  # hilp record: the oracle's steps per trial
-    doubted_trials = 0  # K trials for every attempt
     record_subgoals = 40  # hilp record: attempts per episode at most
 
     def __init__(self, world: str = TASKS[0], settings: Optional[MiniGridSettings] = None):
@@ -115,9 +133,11 @@ class MiniGridDomain:
         self.world = world
         self.signature = Signature.from_file(self.rules_dir() / "signature.lp")
         self.budget = int(self.settings.budget)
+        self.doubted_trials = int(self.settings.doubted_trials)
         self._offer = SubgoalOffer(self.signature, lambda g: str(g.args[0]) != START)
         self._target = ""
         self._carried = None
+        self._near_by: Optional[int] = None  # grid distance to the trial's target after the last step (shaping)
         self._room_cells: dict = {}
         self._won = False
         self.looked = 0  # env steps spent looking around after reaching a room, since construction
@@ -173,27 +193,41 @@ class MiniGridDomain:
         self._target = str(subgoal.args[0])
         self._carried = self.u.inner.carrying
         self._room_cells = {}  # room name -> its walkable seen cells, found once per trial
+        self._near_by = self._target_distance()
+
+    def _locate(self, name: str):
+        """``(kind, cells, is_open)`` of the target ``name`` as the agent knows it: an object's seen
+        cell, or a room's walkable seen cells (none from inside it: no trial starts there); kind
+        None where it is not known on the floor."""
+        u = self.u.inner
+        memory = self.u.memory
+        room = memory.room_number(name)
+        if room:
+            if int(memory.rooms[tuple(int(v) for v in u.agent_pos)]) == room:
+                return None, (), False
+            cells = self._room_cells.get(name)
+            if cells is None:
+                cells = self._room_cells[name] = room_cells(memory, walkable(u, memory), room)
+            return (ROOM, cells, False) if cells else (None, (), False)
+        found = memory.objects(u).get(name)
+        if found is None or found[1] is None:
+            return None, (), False
+        obj, pos = found
+        return obj.type, (pos,), obj.type == "door" and obj.is_open
+
+    def _distance(self, cells) -> int:
+        """Grid (Manhattan) distance from the agent to the nearest of ``cells``."""
+        ax, ay = (int(v) for v in self.u.inner.agent_pos)
+        return min(abs(c[0] - ax) + abs(c[1] - ay) for c in cells)
 
     def option_input(self, subgoal: Atom) -> np.ndarray:
         u = self.u.inner
         x = np.zeros(N_INPUTS, dtype=np.float32)
         x[:_IMAGE] = self.u.image.reshape(-1) * _SCALE  # MiniGrid's observation of its last step
-        name = str(subgoal.args[0])
-        memory = self.u.memory
-        room = memory.room_number(name)
-        kind, pos, is_open = None, None, False
-        if room and int(memory.rooms[tuple(int(v) for v in u.agent_pos)]) != room:  # from inside it cannot start
-            cells = self._room_cells.get(name)
-            if cells is None:
-                cells = self._room_cells[name] = room_cells(memory, walkable(u, memory), room)
-            if cells:  # its nearest walkable seen cell
-                kind, pos = ROOM, min(cells, key=lambda c: (abs(c[0] - u.agent_pos[0]) + abs(c[1] - u.agent_pos[1]), c))
-        else:
-            found = memory.objects(u).get(name)
-            if found is not None and found[1] is not None:
-                (obj, pos), kind = found, found[0].type
-                is_open = obj.type == "door" and obj.is_open
+        kind, cells, is_open = self._locate(str(subgoal.args[0]))
         if kind is not None:
+            ax, ay = (int(v) for v in u.agent_pos)
+            pos = min(cells, key=lambda c: (abs(c[0] - ax) + abs(c[1] - ay), c))  # a room's nearest walkable seen cell
             rel = np.subtract(pos, u.agent_pos)
             x[_IMAGE + KINDS.index(kind)] = 1.0
             x[-5] = float(rel @ u.dir_vec) / u.grid.width
@@ -215,6 +249,8 @@ class MiniGridDomain:
         return found is not None and found[1] == tuple(int(v) for v in u.agent_pos)
 
     def step(self, action) -> Step:
+        inner = self.u.inner
+        locked = int(action) == inner.actions.toggle and self._facing_locked_target()
         _, reward, terminated, _, _ = self.env.unwrapped.step(int(action))
         self._spent += 1
         self._won |= bool(terminated and reward > 0)
@@ -226,7 +262,24 @@ class MiniGridDomain:
                 frames += self._look_around()
         carried = self.u.inner.carrying
         wrong = carried is not None and carried is not self._carried and not success
-        return Step(float(reward), success or terminated or wrong, success, frames=frames)
+        shaping = 0.0
+        if not success and self.settings.shaping:
+            before, self._near_by = self._near_by, self._target_distance()
+            if before is not None and self._near_by is not None:
+                shaping = self.settings.shaping * (before - self._near_by)
+        blocked = locked and self._facing_locked_target()  # toggled and still locked: no key of its colour in hand
+        return Step(float(reward), success or terminated or wrong or blocked, success, blocked=blocked, frames=frames, shaping=shaping)
+
+    def _facing_locked_target(self) -> bool:
+        """Whether the cell the agent faces holds the trial's target, a locked door."""
+        u = self.u.inner
+        cell = u.grid.get(*u.front_pos)
+        return cell is not None and cell.type == "door" and cell.is_locked and getattr(cell, "hilp_name", None) == self._target
+
+    def _target_distance(self) -> Optional[int]:
+        """The shaping potential's distance: grid steps from the agent to the trial's target, None where it is not known."""
+        kind, cells, _ = self._locate(self._target)
+        return None if kind is None else self._distance(cells)
 
     def _look_around(self) -> int:
         """Turn once around where the agent stands (``LOOK`` left turns, while the episode's
@@ -247,10 +300,12 @@ class MiniGridDomain:
         return MiniGridOracle(self.env)
 
     def make_option(self, config, seed: int):
-        """The shared goal-conditioned DQN option over MiniGrid's observation and the target's features."""
+        """The shared goal-conditioned DQN option over MiniGrid's observation and the target's
+        features, with the domain's DQN settings (``settings.option``; ``config``, the room
+        domain's, is not used)."""
         from hilp.agents.options import DQNOption
 
-        return DQNOption(N_INPUTS, N_ACTIONS, config, seed, initiation=can_start)
+        return DQNOption(N_INPUTS, N_ACTIONS, self.settings.option, seed, initiation=can_start)
 
     def pretrain(self, option, steps: int, seed: int, progress=None) -> int:
         """Pre-train the shared option for about ``steps`` low-level steps (the last trial runs to

@@ -146,11 +146,11 @@ def test_pretraining_trains_the_shared_option_on_reachable_subgoals():
     """--pretrain N: the option learns from about N low-level steps of trials toward subgoals it can
     reach (the last trial runs to its end), every env step counted (look-arounds too), progress
     reported as it goes, the same steps for the same seed."""
-    from hilp.agents.options import OptionConfig
+    from hilp.agents.domains.minigrid import MiniGridOptionConfig, MiniGridSettings
 
     def run(seed):
-        d = MiniGridDomain("MiniGrid-DoorKey-5x5-v0")
-        option = d.make_option(OptionConfig(learning_starts=32), seed=0)
+        d = MiniGridDomain("MiniGrid-DoorKey-5x5-v0", MiniGridSettings(option=MiniGridOptionConfig(learning_starts=32)))
+        option = d.make_option(None, seed=0)
         seen = []
         n = d.pretrain(option, 300, seed=seed, progress=seen.append)
         return d, option, n, seen
@@ -170,3 +170,83 @@ def test_pretraining_stops_where_nothing_can_be_tried(caplog):
     d.subgoals = lambda state, known=frozenset(): []  # a world with nothing reachable, ever
     assert d.pretrain(d.make_option(OptionConfig(), seed=0), 300, seed=0) == 0
     assert "found nothing to try" in caplog.text
+
+
+def test_the_option_is_built_from_the_domain_settings_not_the_room_defaults():
+    from hilp.agents.domains.minigrid import MiniGridOptionConfig, MiniGridSettings
+    from hilp.agents.options import OptionConfig
+
+    option = MiniGridDomain("MiniGrid-DoorKey-5x5-v0").make_option(OptionConfig(), seed=0)
+    assert option.config == MiniGridOptionConfig() and option.q.net[0].out_features == MiniGridOptionConfig.hidden != OptionConfig.hidden
+    small = MiniGridDomain("MiniGrid-DoorKey-5x5-v0", MiniGridSettings(option=MiniGridOptionConfig(hidden=16))).make_option(OptionConfig(), seed=0)
+    assert small.q.net[0].out_features == 16
+
+
+def _facing_the_locked_door(d, seed=0):
+    """The agent in front of DoorKey-8x8's locked door (seed ``seed``), the key in hand."""
+    from hilp.envs.minigrid.oracle import plan
+
+    d.reset(seed=seed)
+    assert reach(d, "key_yellow").success
+    actions = plan(d.u.inner, d.u.memory, "door_yellow")
+    toggle = d.u.inner.actions.toggle
+    assert actions and toggle in actions
+    d.begin(atom("reach", "door_yellow"))
+    for a in actions[:actions.index(toggle)]:
+        d.step(a)
+    assert d._facing_locked_target()
+
+
+def test_toggling_the_locked_target_door_without_its_key_blocks_the_trial():
+    """A trial toward a locked door ends blocked on a toggle that leaves it locked (no retry can
+    open it from the same world); with the key in hand the same toggle opens it."""
+    d = MiniGridDomain("MiniGrid-DoorKey-8x8-v0")
+    _facing_the_locked_door(d)
+    opened = d.step(d.u.inner.actions.toggle)
+    assert not opened.blocked and not opened.ended and not d._facing_locked_target()
+    _facing_the_locked_door(d)
+    d.u.inner.carrying = None  # the key gone from the hand
+    forward = d.step(d.u.inner.actions.forward)  # into the locked door: nothing happens, no block
+    assert not forward.blocked and not forward.ended
+    step = d.step(d.u.inner.actions.toggle)
+    assert step.blocked and step.ended and not step.success
+
+
+def test_shaping_telescopes_to_the_distance_gained():
+    """The shaping term is potential-based: over a trial it sums to ``shaping`` times the grid
+    distance gained toward the target (turns gain nothing); none on the step that reaches it,
+    none with ``shaping = 0``."""
+    from hilp.agents.domains.minigrid import MiniGridSettings
+    from hilp.envs.minigrid.oracle import plan
+
+    for shaping in (0.5, 0.0):
+        d = MiniGridDomain("MiniGrid-DoorKey-8x8-v0", MiniGridSettings(shaping=shaping))
+        for seed in range(5):
+            d.reset(seed=seed)
+            d.begin(atom("reach", "key_yellow"))
+            start = d._target_distance()
+            actions = plan(d.u.inner, d.u.memory, "key_yellow")
+            steps = [d.step(a) for a in actions]
+            assert steps[-1].success and steps[-1].shaping == 0.0
+            turns = (d.u.inner.actions.left, d.u.inner.actions.right)
+            assert all(s.shaping == 0.0 for a, s in zip(actions, steps) if a in turns)
+            assert sum(s.shaping for s in steps[:-1]) == pytest.approx(shaping * (start - 1))
+            assert shaping == 0.0 or any(s.shaping > 0 for s in steps)
+
+
+def test_a_learning_trial_adds_the_shaping_to_the_option_reward():
+    """run_trial with learn: the option learns η on the step that reaches the subgoal, the
+    environment's reward plus the domain's shaping on every other."""
+    from hilp.agents.solver import run_trial
+
+    d = MiniGridDomain("MiniGrid-DoorKey-8x8-v0")
+    option = d.make_option(None, seed=0)
+    seen, rewards = [], []
+    step = d.step
+    d.step = lambda a: seen.append(step(a)) or seen[-1]
+    observe = option.observe
+    option.observe = lambda x, a, r, *rest: rewards.append(r) or observe(x, a, r, *rest)
+    d.reset(seed=1)
+    run_trial(d, atom("reach", "key_yellow"), option, d.budget, np.random.default_rng(0), learn=True)
+    assert len(rewards) == len(seen) > 0 and any(s.shaping for s in seen)
+    assert rewards == [option.eta if s.success else s.reward + s.shaping for s in seen]
