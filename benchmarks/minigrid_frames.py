@@ -38,28 +38,33 @@ TASKS = ("MiniGrid-DoorKey-8x8-v0", "MiniGrid-KeyCorridorS3R3-v0", "MiniGrid-Unl
          "MiniGrid-BlockedUnlockPickup-v0", "MiniGrid-MultiRoom-N4-S5-v1")
 SOURCE = "MiniGrid-DoorKey-8x8-v0"
 TRANSFER = ("MiniGrid-KeyCorridorS3R3-v0", "MiniGrid-UnlockPickup-v0")
+PRETRAIN = 75_000  # the learned option's pre-training (docs/minigrid.md: about 0.98 greedy subtask success on DoorKey-8x8)
 
 
 def _list(values) -> str:
     return "[" + ", ".join(json.dumps(v) for v in values) + "]"
 
 
-def main_config(worlds: list, agents: list, seeds: list, episodes: int, oracle: bool) -> str:
+def _train(episodes: int, stop_at: float) -> list:
+    return ["[train]", 'env = "minigrid"', f"episodes = {episodes}"] + ([f"stop_at = {stop_at}"] if stop_at else [])
+
+
+def main_config(worlds: list, agents: list, seeds: list, episodes: int, oracle: bool, pretrain: int = 0, stop_at: float = 0.0) -> str:
     lines = ['description = "minigrid: env steps to 90 % per task and agent (benchmarks/minigrid_frames.py)"', "",
-             "[train]", 'env = "minigrid"', f"episodes = {episodes}", "", "[grid]", f"world = {_list(worlds)}", f"seed = {_list(seeds)}"]
+             *_train(episodes, stop_at), "", "[grid]", f"world = {_list(worlds)}", f"seed = {_list(seeds)}"]
     for a in agents:
-        lines += ["", "[[variant]]", f'name = "{a}"', f'agent = "{a}"']
+        lines += ["", "[[variant]]", f'name = "{a}"', f'agent = "{a}"'] + ([f"pretrain = {pretrain}"] if pretrain else [])
         if oracle:
             lines += ["", "[[variant]]", f'name = "{a}-oracle"', f'agent = "{a}"', 'option = "oracle"']
     return "\n".join(lines) + "\n"
 
 
-def transfer_config(source_sweep: str, seeds: list, episodes: int) -> str:
+def transfer_config(source_sweep: str, seeds: list, episodes: int, pretrain: int = 0, stop_at: float = 0.0) -> str:
     ref = f'{{ sweep = "{source_sweep}", world = "{SOURCE}", name = "ilp" }}'
     return "\n".join([
         'description = "minigrid: ilp on KeyCorridorS3R3 and UnlockPickup from the DoorKey-8x8 ilp run (benchmarks/minigrid_frames.py)"', "",
-        "[train]", 'env = "minigrid"', f"episodes = {episodes}", "", "[grid]", f"world = {_list(TRANSFER)}", f"seed = {_list(seeds)}", "",
-        "[[variant]]", 'name = "ilp+rules"', 'agent = "ilp"', f"rules = {ref}", "",
+        *_train(episodes, stop_at), "", "[grid]", f"world = {_list(TRANSFER)}", f"seed = {_list(seeds)}", "",
+        "[[variant]]", 'name = "ilp+rules"', 'agent = "ilp"', f"rules = {ref}", *([f"pretrain = {pretrain}"] if pretrain else []), "",
         "[[variant]]", 'name = "ilp+from"', 'agent = "ilp"', f"from = {ref}", ""])
 
 
@@ -86,6 +91,8 @@ def main(argv=None) -> int:
     p.add_argument("--agents", nargs="+", default=["ilp", "hdqn"], choices=["ilp", "hdqn", "sdrl"], help="agents (default ilp hdqn)")
     p.add_argument("--oracle", action="store_true", help="also each agent with --option oracle (the ablation)")
     p.add_argument("--no-transfer", action="store_true", help="leave out the transfer sweep")
+    p.add_argument("--pretrain", type=int, default=PRETRAIN, metavar="N", help=f"low-level steps of option pre-training for the learned-option cells, counted in their env steps (default {PRETRAIN}; ilp+from carries its option and pre-trains nothing)")
+    p.add_argument("--stop-at", type=float, default=0.9, metavar="RATE", help="end a run once its last 20 real episodes succeed at RATE (default 0.9: the criterion; 0 runs every episode)")
     p.add_argument("--ppo", metavar="DIR", help="add the PPO cells of benchmarks/minigrid_ppo.py --out DIR")
     args = p.parse_args(argv)
     full = dict(out="runs/minigrid", episodes=300, seeds=[0, 1, 2], worlds=list(TASKS))
@@ -97,7 +104,7 @@ def main(argv=None) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     sweeps = [out]
     config = out.parent / f"{out.name}.toml"
-    config.write_text(main_config(args.worlds, args.agents, args.seeds, args.episodes, args.oracle), encoding="utf-8")
+    config.write_text(main_config(args.worlds, args.agents, args.seeds, args.episodes, args.oracle, args.pretrain, args.stop_at), encoding="utf-8")
     code = hilp(["sweep", str(config), "--out", str(out), "--jobs", str(args.jobs)])
     if code != 0:
         return code
@@ -107,7 +114,7 @@ def main(argv=None) -> int:
             return 2
         tout = out.parent / f"{out.name}-transfer"
         tconfig = out.parent / f"{tout.name}.toml"
-        tconfig.write_text(transfer_config(out.name, args.seeds, args.episodes), encoding="utf-8")
+        tconfig.write_text(transfer_config(out.name, args.seeds, args.episodes, args.pretrain, args.stop_at), encoding="utf-8")
         code = hilp(["sweep", str(tconfig), "--out", str(tout), "--jobs", str(args.jobs)])
         if code != 0:
             return code

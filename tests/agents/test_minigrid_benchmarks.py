@@ -67,20 +67,24 @@ def test_a_cell_checkpoints_resumes_and_is_skipped_once_done(tmp_path, monkeypat
 def test_the_frames_sweep_has_every_task_agent_seed_and_the_oracle_ablation(tmp_path):
     m = load("minigrid_frames")
     path = tmp_path / "mg.toml"
-    path.write_text(m.main_config(list(m.TASKS), ["ilp", "hdqn"], [0, 1, 2], 300, True))
+    path.write_text(m.main_config(list(m.TASKS), ["ilp", "hdqn"], [0, 1, 2], 300, True, pretrain=75000, stop_at=0.9))
     cells = load_sweep(path, str(tmp_path / "mg")).cells
     assert len(cells) == 5 * 4 * 3 and {c.episodes for c in cells} == {300}
     assert {(c.world, c.name, c.seed) for c in cells} == {(w, n, s) for w in m.TASKS for n in ("ilp", "hdqn", "ilp-oracle", "hdqn-oracle") for s in (0, 1, 2)}
     assert all(("--option" in c.argv()) == c.name.endswith("-oracle") for c in cells)
+    # the learned options pre-train (the oracle has nothing to learn); every run ends at the criterion
+    assert all(("--pretrain" in c.argv()) != c.name.endswith("-oracle") for c in cells)
+    assert all(c.argv()[c.argv().index("--stop-at") + 1] == "0.9" for c in cells)
 
 
 def test_the_transfer_sweep_starts_from_the_doorkey_ilp_cell_of_the_same_seed(tmp_path):
     m = load("minigrid_frames")
     path = tmp_path / "mg-transfer.toml"
-    path.write_text(m.transfer_config("mg", [0, 1], 300))
+    path.write_text(m.transfer_config("mg", [0, 1], 300, pretrain=75000))
     cells = load_sweep(path, str(tmp_path / "mg-transfer"), strict=False).cells
     assert {(c.world, c.name) for c in cells} == {(w, n) for w in m.TRANSFER for n in ("ilp+rules", "ilp+from")}
     for c in cells:
+        assert ("--pretrain" in c.argv()) == (c.name == "ilp+rules")  # --from carries the option
         flag = "--from" if c.name == "ilp+from" else "--rules"
         ref = c.argv()[c.argv().index(flag) + 1]
         assert "MiniGrid-DoorKey-8x8-v0" in ref and f"seed={c.seed}" in ref
