@@ -13,8 +13,9 @@ The option is one goal-conditioned DQN shared by every subgoal and every task
 (:class:`hilp.agents.options.DQNOption`) over MiniGrid's own egocentric observation (the 7×7×3
 image, scaled) and the target's features: its kind (an object's type, or room), its offset in
 the agent's frame (forward, right, over the grid's size; a room's nearest walkable seen cell),
-whether it is a door that is open, whether the agent carries something, and whether the target
-lies where the agent has seen it (the option's initiation set). Its actions are MiniGrid's
+whether it is a door that is open, whether the key in hand opens it (``opens(K,Y)``), whether the
+agent carries something, and whether the target lies where the agent has seen it (the option's
+initiation set). Its actions are MiniGrid's
 first six (``done`` does nothing in these tasks).
 A trial ends when the subgoal holds, when the env's episode terminates, or when the agent picks up
 something other than its target.
@@ -59,7 +60,7 @@ TASKS = (
 N_ACTIONS = 6  # left, right, forward, pickup, drop, toggle
 _IMAGE = 7 * 7 * 3
 _SCALE = np.tile(np.array([1 / 10, 1 / 5, 1 / 2], dtype=np.float32), 49)  # MiniGrid's object, colour, state indices
-N_INPUTS = _IMAGE + len(KINDS) + 5
+N_INPUTS = _IMAGE + len(KINDS) + 6
 LOOK = 4  # left turns after a room is reached: the agent looks around once
 IDLE_ROUNDS = 100  # pre-training: consecutive rounds with nothing tried before it stops
 P_NEAR = 0.8  # hilp record: a subgoal the agent can reach now with this probability, else any named object
@@ -234,6 +235,9 @@ class MiniGridDomain:
             x[-4] = float(rel @ u.right_vec) / u.grid.width
             x[-3] = float(is_open)
             x[-1] = 1.0
+            if kind == "door" and u.carrying is not None:  # the key in hand opens it: opens(K, Y) of the labelling
+                door = u.grid.get(*pos)
+                x[-6] = float(u.carrying.type == "key" and door is not None and u.carrying.color == door.color)
         x[-2] = float(u.carrying is not None)
         return x
 

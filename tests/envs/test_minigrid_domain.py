@@ -38,7 +38,13 @@ def test_locked_door_opens_only_with_the_key_of_its_colour():
     d = MiniGridDomain("MiniGrid-DoorKey-8x8-v0")
     d.reset(seed=0)
     assert not reach(d, "door_yellow").success  # no key in hand
+    assert d.option_input(atom("reach", "door_yellow"))[-6] == 0.0  # the option reads that no key in hand opens it
     got = reach(d, "key_yellow")
+    assert d.option_input(atom("reach", "door_yellow"))[-6] == 1.0 and d.option_input(atom("reach", "goal"))[-6] == 0.0
+    b = MiniGridDomain("MiniGrid-BlockedUnlockPickup-v0")
+    b.reset(seed=0)
+    assert reach(b, "ball_blue").success and b.option_input(atom("reach", "door_green"))[-6] == 0.0  # a ball in hand opens nothing
+    assert reach(b, "key_green").success and b.option_input(atom("reach", "door_green"))[-6] == 1.0
     assert got.success and atom("carrying", "key_yellow") in got.next_state
     opened = reach(d, "door_yellow")
     assert opened.success and atom("open", "door_yellow") in opened.next_state
