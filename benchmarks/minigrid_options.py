@@ -7,7 +7,7 @@ Each variant pre-trains a fresh shared option (:meth:`MiniGridDomain.pretrain`, 
 --pretrain N`` does) and, every ``--every`` steps, measures its greedy success on ``--evals``
 subtasks in fresh layouts (seeded the same for every variant and every point): from the start of an
 episode, up to four subtasks in a row, each a subgoal the agent can reach from where it stands (a
-``connect``-ed one, or a ``lock``-ed door with a key in hand), one greedy trial of the option's
+``connect``-ed one, or a ``lock``-ed door with its key in hand), one greedy trial of the option's
 budget each; the chain stops at the first failure. Printed per point: steps, wall seconds,
 success rate, and successes per kind of target (key, door, room, goal, ...).
 
@@ -57,8 +57,9 @@ def evaluate(world: str, option, n: int, seed: int = 12345) -> tuple:
         d.reset(seed=int(rng.integers(2**31)))
         for _ in range(4):
             state, here = d.state(), d.u.place
-            holding = any(a.pred == "carrying" for a in state)
-            pool = [g for g in d.subgoals(state) if atom("connect", here, g.args[0]) in state or (holding and atom("lock", here, g.args[0]) in state)]
+            keys = [a.args[0] for a in state if a.pred == "carrying"]
+            pool = [g for g in d.subgoals(state) if atom("connect", here, g.args[0]) in state
+                    or (atom("lock", here, g.args[0]) in state and any(atom("opens", k, g.args[0]) in state for k in keys))]
             if not pool:
                 break
             g = pool[int(rng.integers(len(pool)))]

@@ -40,7 +40,7 @@ try:
 except ImportError as _err:  # the optional extra is missing: the registry reports this line
     raise ImportError(str(_err)) from None
 from hilp.agents.option_config import OptionConfig
-from hilp.envs.minigrid.labels import KINDS, ROOM, START, room_cells, walkable
+from hilp.envs.minigrid.labels import KINDS, PORTABLE, ROOM, START, room_cells, walkable
 from hilp.envs.minigrid.oracle import plan
 from hilp.logic.errors import InputError
 from hilp.logic.signature import Signature
@@ -62,6 +62,7 @@ _IMAGE = 7 * 7 * 3
 _SCALE = np.tile(np.array([1 / 10, 1 / 5, 1 / 2], dtype=np.float32), 49)  # MiniGrid's object, colour, state indices
 N_INPUTS = _IMAGE + len(KINDS) + 6
 LOOK = 4  # left turns after a room is reached: the agent looks around once
+HAND = 2  # shaping: a full hand counts as this many steps from an object to pick up (a drop, a turn back)
 IDLE_ROUNDS = 100  # pre-training: consecutive rounds with nothing tried before it stops
 P_NEAR = 0.8  # hilp record: a subgoal the agent can reach now with this probability, else any named object
 
@@ -138,7 +139,7 @@ class MiniGridDomain:
         self._offer = SubgoalOffer(self.signature, lambda g: str(g.args[0]) != START)
         self._target = ""
         self._carried = None
-        self._near_by: Optional[int] = None  # grid distance to the trial's target after the last step (shaping)
+        self._near_by: Optional[int] = None  # steps to the trial's target after the last step (shaping)
         self._room_cells: dict = {}
         self._won = False
         self.looked = 0  # env steps spent looking around after reaching a room, since construction
@@ -216,11 +217,6 @@ class MiniGridDomain:
         obj, pos = found
         return obj.type, (pos,), obj.type == "door" and obj.is_open
 
-    def _distance(self, cells) -> int:
-        """Grid (Manhattan) distance from the agent to the nearest of ``cells``."""
-        ax, ay = (int(v) for v in self.u.inner.agent_pos)
-        return min(abs(c[0] - ax) + abs(c[1] - ay) for c in cells)
-
     def option_input(self, subgoal: Atom) -> np.ndarray:
         u = self.u.inner
         x = np.zeros(N_INPUTS, dtype=np.float32)
@@ -281,9 +277,18 @@ class MiniGridDomain:
         return cell is not None and cell.type == "door" and cell.is_locked and getattr(cell, "hilp_name", None) == self._target
 
     def _target_distance(self) -> Optional[int]:
-        """The shaping potential's distance: grid steps from the agent to the trial's target, None where it is not known."""
+        """The shaping potential's distance: grid (Manhattan) steps from the agent to the trial's
+        target, plus ``HAND`` while something is carried and the target is to be picked up; None
+        where the target is not known."""
         kind, cells, _ = self._locate(self._target)
-        return None if kind is None else self._distance(cells)
+        if kind is None:
+            return None
+        u = self.u.inner
+        ax, ay = (int(v) for v in u.agent_pos)
+        d = min(abs(c[0] - ax) + abs(c[1] - ay) for c in cells)
+        if kind in PORTABLE and u.carrying is not None:  # MiniGrid picks up only with an empty hand: a drop is a step nearer
+            d += HAND
+        return d
 
     def _look_around(self) -> int:
         """Turn once around where the agent stands (``LOOK`` left turns, while the episode's

@@ -256,3 +256,23 @@ def test_a_learning_trial_adds_the_shaping_to_the_option_reward():
     run_trial(d, atom("reach", "key_yellow"), option, d.budget, np.random.default_rng(0), learn=True)
     assert len(rewards) == len(seen) > 0 and any(s.shaping for s in seen)
     assert rewards == [option.eta if s.success else s.reward + s.shaping for s in seen]
+
+
+def test_a_full_hand_counts_as_steps_from_an_object_to_pick_up():
+    """MiniGrid picks up only with an empty hand: toward a key with a ball in hand the shaping
+    distance is HAND more than the grid distance, so the drop that frees the hand earns
+    ``shaping × HAND``; toward a door the hand does not count."""
+    from hilp.agents.domains.minigrid import HAND
+
+    d = MiniGridDomain("MiniGrid-BlockedUnlockPickup-v0")
+    d.reset(seed=0)
+    assert reach(d, "ball_blue").success
+    d.begin(atom("reach", "key_green"))
+    (kx, ky), (ax, ay) = d.u.memory.objects(d.u.inner)["key_green"][1], d.u.inner.agent_pos
+    assert d._target_distance() == abs(kx - ax) + abs(ky - ay) + HAND
+    drop = d.step(d.u.inner.actions.drop)
+    assert d.u.inner.carrying is None and drop.shaping == d.settings.shaping * HAND
+    assert reach(d, "ball_blue").success
+    d.begin(atom("reach", "door_green"))
+    (x, y), (ax, ay) = d.u.memory.objects(d.u.inner)["door_green"][1], d.u.inner.agent_pos
+    assert d._target_distance() == abs(x - ax) + abs(y - ay)
