@@ -141,6 +141,7 @@ class MiniGridDomain:
         self._carried = None
         self._near_by: Optional[int] = None  # steps to the trial's target after the last step (shaping)
         self._room_cells: dict = {}
+        self._located: Optional[tuple] = None  # (name, _locate(name)) since the last step or restore
         self._won = False
         self.looked = 0  # env steps spent looking around after reaching a room, since construction
         self.env.reset(seed=0)  # a world from the start, as the other domains have (the goal names its object)
@@ -157,6 +158,7 @@ class MiniGridDomain:
     def reset(self, seed: int) -> frozenset:
         self.env.reset(seed=seed)
         self._won = False
+        self._located = None
         self._spent = self.u.inner.step_count  # the look-around turns count
         return self.u.symbolic_state()
 
@@ -189,6 +191,7 @@ class MiniGridDomain:
     def restore(self, saved) -> None:
         world, self._won = saved
         self.u.set_state(world)
+        self._located = None
 
     # -- one trial -------------------------------------------------------------------------------
     def begin(self, subgoal: Atom) -> None:
@@ -200,7 +203,16 @@ class MiniGridDomain:
     def _locate(self, name: str):
         """``(kind, cells, is_open)`` of the target ``name`` as the agent knows it: an object's seen
         cell, or a room's walkable seen cells (none from inside it: no trial starts there); kind
-        None where it is not known on the floor."""
+        None where it is not known on the floor. Kept until the world steps or is restored
+        (:meth:`step` asks it for the shaping, :meth:`option_input` again for the features)."""
+        held = self._located
+        if held is not None and held[0] == name:
+            return held[1]
+        found = self._find(name)
+        self._located = (name, found)
+        return found
+
+    def _find(self, name: str):
         u = self.u.inner
         memory = self.u.memory
         room = memory.room_number(name)
@@ -252,6 +264,7 @@ class MiniGridDomain:
         inner = self.u.inner
         locked = int(action) == inner.actions.toggle and self._facing_locked_target()
         _, reward, terminated, _, _ = self.env.unwrapped.step(int(action))
+        self._located = None
         self._spent += 1
         self._won |= bool(terminated and reward > 0)
         success = self.achieved(self._target)
@@ -296,6 +309,7 @@ class MiniGridDomain:
         turns = 0
         while turns < LOOK and not self.truncated:
             self.env.unwrapped.step(self.u.inner.actions.left)
+            self._located = None
             self._spent += 1
             turns += 1
         self.looked += turns
