@@ -15,13 +15,16 @@ image, scaled) and the target's features: its kind (an object's type, or room), 
 the agent's frame (forward, right, over the grid's size; a room's nearest walkable seen cell),
 whether it is a door that is open, whether the key in hand opens it (``opens(K,Y)``), whether the
 agent carries something, and whether the target lies where the agent has seen it (the option's
-initiation set). Its actions are MiniGrid's
-first six (``done`` does nothing in these tasks).
-A trial ends when the subgoal holds, when the env's episode terminates, or when the agent picks up
-something other than its target.
+initiation set). Its actions are MiniGrid's first six (``done`` does nothing in these tasks); its
+DQN settings are the domain's (:class:`MiniGridOptionConfig`, ``--minigrid-option-*``), and it
+learns from eq. (1) plus a potential-based shaping term (``Step.shaping``: ``settings.shaping``
+per grid step nearer the target, a full hand two steps further from an object to pick up).
+A trial ends when the subgoal holds, when the env's episode terminates, when the agent picks up
+something other than its target, or blocked, when it toggles its target, a locked door, and the
+door stays locked.
 
 ``--pretrain N`` trains the option for N low-level steps on reachable subgoals before the first
-episode (:meth:`MiniGridDomain.pretrain`). Not yet here: hindsight relabelling.
+episode (:meth:`MiniGridDomain.pretrain`). Not here: hindsight relabelling.
 """
 
 from __future__ import annotations

@@ -32,6 +32,7 @@ examples:
   hilp train --env room --world train --agent ilp --episodes 300 --out runs/ilp --resume
   hilp train --config runs/ilp/config.json --seed 1 --out runs/ilp-1
   hilp train --env robot_nav --layout train --agent hdqn --pretrain 120000 --robot-nav-ppo-lr 1e-3 --out runs/nav
+  hilp train --env minigrid --world MiniGrid-DoorKey-8x8-v0 --agent ilp --pretrain 75000 --episodes 60 --out runs/mg
   hilp train --env minigrid --world MiniGrid-DoorKey-8x8-v0 --agent ilp --option oracle --out runs/mg-oracle
 
 --option oracle is an ablation, never the default: the domain's oracle low level (the one hilp
