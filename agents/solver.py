@@ -7,8 +7,9 @@ Every domain, every agent and ``hilp record``'s oracle runs go through these two
   or it cannot go on), the policy gives up (an action of None, or ``begin`` refusing the start
   state), or ``budget`` steps are spent. With ``learn`` every step goes to the option with the
   intrinsic reward of eq. (1) — η on the step its subgoal holds, the environment's reward
-  otherwise — terminal when the option terminated, truncated at the budget; after a failed
-  learning trial the domain's hindsight hook (:meth:`Domain.relabel`) may store it relabelled.
+  otherwise, plus the domain's shaping term (:attr:`Step.shaping`, 0 but on MiniGrid) —
+  terminal when the option terminated, truncated at the budget; after a failed learning trial
+  the domain's hindsight hook (:meth:`Domain.relabel`) may store it relabelled.
 - :func:`attempt` — up to K trials from one saved world (:meth:`Domain.save`), the world restored
   before each retry (none after a trial the domain calls blocked: it reached the subgoal's object
   where the subgoal cannot hold, as a locked door, and a retry from the same world would meet the
