@@ -8,7 +8,8 @@ maps. The issue allows this; per-subgoal networks are the same code with one :cl
 per subgoal.
 
 Its intrinsic reward is eq. (1): η when the subgoal holds after the step, the environment's reward
-otherwise, plus whatever shaping term the domain gives the step (``Step.shaping``: MiniGrid's). A trial ends when the option terminates (its subgoal reached, or the robot leaving its
+otherwise, plus whatever shaping term the domain gives the step (``Step.shaping``: MiniGrid's).
+A trial ends when the option terminates (its subgoal reached, or the robot leaving its
 room for another one: terminal, no bootstrap) or at its step budget (truncated: bootstrapped).
 
 Trials that leave the room into another neighbouring room than their subgoal are also stored

@@ -58,8 +58,8 @@ def evaluate(world: str, option, n: int, seed: int = 12345) -> tuple:
         for _ in range(4):
             state, here = d.state(), d.u.place
             keys = [a.args[0] for a in state if a.pred == "carrying"]
-            pool = [g for g in d.subgoals(state) if atom("connect", here, g.args[0]) in state
-                    or (atom("lock", here, g.args[0]) in state and any(atom("opens", k, g.args[0]) in state for k in keys))]
+            pool = [g for g in d._near(state) if atom("connect", here, g.args[0]) in state  # a locked door only with its key
+                    or any(atom("opens", k, g.args[0]) in state for k in keys)]
             if not pool:
                 break
             g = pool[int(rng.integers(len(pool)))]

@@ -232,14 +232,19 @@ class MiniGridDomain:
         obj, pos = found
         return obj.type, (pos,), obj.type == "door" and obj.is_open
 
+    def _nearest(self, cells) -> tuple:
+        """``(cell, grid distance)`` of the one of ``cells`` nearest the agent (ties: the smallest cell)."""
+        ax, ay = (int(v) for v in self.u.inner.agent_pos)
+        d, cell = min((abs(c[0] - ax) + abs(c[1] - ay), c) for c in cells)
+        return cell, d
+
     def option_input(self, subgoal: Atom) -> np.ndarray:
         u = self.u.inner
         x = np.zeros(N_INPUTS, dtype=np.float32)
         x[:_IMAGE] = self.u.image.reshape(-1) * _SCALE  # MiniGrid's observation of its last step
         kind, cells, is_open = self._locate(str(subgoal.args[0]))
         if kind is not None:
-            ax, ay = (int(v) for v in u.agent_pos)
-            pos = min(cells, key=lambda c: (abs(c[0] - ax) + abs(c[1] - ay), c))  # a room's nearest walkable seen cell
+            pos, _ = self._nearest(cells)  # a room's nearest walkable seen cell
             rel = np.subtract(pos, u.agent_pos)
             x[_IMAGE + KINDS.index(kind)] = 1.0
             x[-5] = float(rel @ u.dir_vec) / u.grid.width
@@ -300,8 +305,7 @@ class MiniGridDomain:
         if kind is None:
             return None
         u = self.u.inner
-        ax, ay = (int(v) for v in u.agent_pos)
-        d = min(abs(c[0] - ax) + abs(c[1] - ay) for c in cells)
+        _, d = self._nearest(cells)
         if kind in PORTABLE and u.carrying is not None:  # MiniGrid picks up only with an empty hand: a drop is a step nearer
             d += HAND
         return d
