@@ -20,8 +20,9 @@ install: $(STAMP)
 demo: $(STAMP)
 	$(BIN)/python -m hilp demo
 
+# one pytest worker per core (pytest-xdist); `.venv/bin/python -m pytest` alone runs them in one process
 test: $(STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto
 
 BENCH_STAMP := $(VENV)/.installed-bench
 
