@@ -142,10 +142,11 @@ class Cell:
 
     def episode(self, frames: int, ret: float, length: int) -> None:
         self.rows.append((frames, int(ret > 0), length, round(ret, 4)))
-        if self.reached is None:
-            i = criterion([r[1] for r in self.rows])
-            if i is not None:
-                self.reached = (self.rows[i][0], i + 1)
+        # Episodes come one at a time, so only the window ending at this one can be the first to
+        # reach the criterion (checking the whole list each time was quadratic in episodes).
+        if self.reached is None and len(self.rows) >= WINDOW:
+            if criterion([r[1] for r in self.rows[-WINDOW:]]) is not None:
+                self.reached = (frames, len(self.rows))
 
     def _write(self, name: str, text: str) -> None:
         tmp = self.folder / f".{name}.tmp"

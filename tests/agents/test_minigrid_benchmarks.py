@@ -5,6 +5,7 @@ cells the issue asks for)."""
 import csv
 import importlib.util
 import json
+import random
 import subprocess
 import sys
 from pathlib import Path
@@ -30,6 +31,19 @@ def test_the_criterion_is_the_first_episode_ending_a_window_of_90_percent():
     assert ppo.criterion([0, 0] + [1] * 18) == 19  # 18 of the last 20
     assert ppo.criterion([0] * 3 + [1] * 17 + [1]) == 20
     assert ppo.budget("MiniGrid-DoorKey-8x8-v0") == 1_000_000 and ppo.budget("MiniGrid-UnlockPickup-v0") == 500_000
+
+
+def test_a_cell_reaches_the_criterion_at_the_episode_the_whole_list_says(tmp_path):
+    ppo = load()
+    rng = random.Random(0)
+    for trial in range(200):
+        p = rng.random()
+        success = [int(rng.random() < p) for _ in range(rng.randrange(0, 80))]
+        cell = ppo.Cell(tmp_path, "MiniGrid-Empty-5x5-v0", 0, 10**6, 1000)
+        for k, s in enumerate(success):
+            cell.episode(10 * (k + 1), float(s), 10)
+        i = ppo.criterion(success)
+        assert cell.reached == (None if i is None else (10 * (i + 1), i + 1)), (trial, success)
 
 
 def test_without_stable_baselines3_it_says_how_to_install_the_extra(tmp_path):
