@@ -120,7 +120,9 @@ def test_a_room_is_a_place_to_reach_and_look_around_in():
     room seen whole (explored) is offered."""
     d = MiniGridDomain("MiniGrid-DoorKey-8x8-v0")
     d.reset(seed=0)
-    assert reach(d, "key_yellow").success and reach(d, "door_yellow").success
+    assert reach(d, "key_yellow").success
+    assert atom("carrying", "key_yellow") in d.state() and atom("reach", "key_yellow") not in d.subgoals(d.state())  # no trial toward what is in hand
+    assert reach(d, "door_yellow").success
     state = d.state()
     assert atom("connect", "door_yellow", "goal") not in state
     assert {atom("connect", "door_yellow", "room1"), atom("connect", "door_yellow", "room2")} <= state
