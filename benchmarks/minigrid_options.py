@@ -1,7 +1,7 @@
 """What makes MiniGrid's learned option work: its DQN settings and the shaping term, ablated.
 
     .venv/bin/python benchmarks/minigrid_options.py [--world ID] [--steps N] [--every N] [--evals N]
-        [--seed S] [--variants default no-shaping room-dqn]
+        [--seed S] [--variants default no-shaping no-hand room-dqn]
 
 Each variant pre-trains a fresh shared option (:meth:`MiniGridDomain.pretrain`, as ``hilp train
 --pretrain N`` does) and, every ``--every`` steps, measures its greedy success on ``--evals``
@@ -12,7 +12,8 @@ budget each; the chain stops at the first failure. Printed per point: steps, wal
 success rate, and successes per kind of target (key, door, room, goal, ...).
 
 Variants: ``default`` (the domain's settings: :class:`MiniGridOptionConfig`, shaping 0.5),
-``no-shaping`` (the same with ``shaping = 0``), ``room-dqn`` (shaping 0.5, but the room domain's
+``no-shaping`` (the same with ``shaping = 0``), ``no-hand`` (shaping, but a full hand not counted
+in its distance: ``hand = 0``), ``room-dqn`` (shaping 0.5, but the room domain's
 DQN: :class:`OptionConfig`'s 32 units, an update every step, ε over 4,000 steps).
 """
 
@@ -23,7 +24,7 @@ import sys
 import time
 from collections import Counter
 
-VARIANTS = ("default", "no-shaping", "room-dqn")
+VARIANTS = ("default", "no-shaping", "no-hand", "room-dqn")
 
 
 def settings_for(variant: str):
@@ -36,6 +37,8 @@ def settings_for(variant: str):
         return MiniGridSettings()
     if variant == "no-shaping":
         return MiniGridSettings(shaping=0.0)
+    if variant == "no-hand":
+        return MiniGridSettings(hand=0)
     if variant == "room-dqn":
         room = OptionConfig()
         return MiniGridSettings(option=MiniGridOptionConfig(**{f.name: getattr(room, f.name) for f in fields(OptionConfig)}))

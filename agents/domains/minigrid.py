@@ -18,7 +18,7 @@ agent carries something, and whether the target lies where the agent has seen it
 initiation set). Its actions are MiniGrid's first six (``done`` does nothing in these tasks); its
 DQN settings are the domain's (:class:`MiniGridOptionConfig`, ``--minigrid-option-*``), and it
 learns from eq. (1) plus a potential-based shaping term (``Step.shaping``: ``settings.shaping``
-per grid step nearer the target, a full hand two steps further from an object to pick up).
+per grid step nearer the target, a full hand ``settings.hand`` steps further from an object to pick up).
 A trial ends when the subgoal holds, when the env's episode terminates, when the agent picks up
 something other than its target, or blocked, when it toggles its target, a locked door, and the
 door stays locked.
@@ -65,7 +65,6 @@ _IMAGE = 7 * 7 * 3
 _SCALE = np.tile(np.array([1 / 10, 1 / 5, 1 / 2], dtype=np.float32), 49)  # MiniGrid's object, colour, state indices
 N_INPUTS = _IMAGE + len(KINDS) + 6
 LOOK = 4  # left turns after a room is reached: the agent looks around once
-HAND = 2  # shaping: a full hand counts as this many steps from an object to pick up (a drop, a turn back)
 IDLE_ROUNDS = 100  # pre-training: consecutive rounds with nothing tried before it stops
 P_NEAR = 0.8  # hilp record: a subgoal the agent can reach now with this probability, else any named object
 
@@ -89,6 +88,7 @@ class MiniGridOptionConfig(OptionConfig):
 class MiniGridSettings:
     budget: int = 40  # low-level steps one trial of the option may take (a room of DoorKey-8x8 is crossed in under 20)
     shaping: float = 0.5  # the learned option's shaping reward per grid step it comes nearer its target (potential-based: what it gains it loses going back); 0 turns it off
+    hand: int = 2  # shaping: a full hand counts as this many grid steps more from an object to pick up (a drop, a turn back); 0: the hand does not count
     doubted_trials: int = 1  # trials, instead of K, of an attempt the agent doubts: its rules say it fails, or the subtask's recent trials all failed after more than N attempts (0: K)
     option: MiniGridOptionConfig = field(default_factory=MiniGridOptionConfig)  # the learned option's DQN (on MiniGrid these take the place of hilp train's --option-*)
 
@@ -302,7 +302,7 @@ class MiniGridDomain:
 
     def _target_distance(self) -> Optional[int]:
         """The shaping potential's distance: grid (Manhattan) steps from the agent to the trial's
-        target, plus ``HAND`` while something is carried and the target is to be picked up; None
+        target, plus ``settings.hand`` while something is carried and the target is to be picked up; None
         where the target is not known."""
         kind, cells, _ = self._locate(self._target)
         if kind is None:
@@ -310,7 +310,7 @@ class MiniGridDomain:
         u = self.u.inner
         _, d = self._nearest(cells)
         if kind in PORTABLE and u.carrying is not None:  # MiniGrid picks up only with an empty hand: a drop is a step nearer
-            d += HAND
+            d += self.settings.hand
         return d
 
     def _look_around(self) -> int:

@@ -8,7 +8,7 @@ import pytest
 
 pytest.importorskip("minigrid")
 
-from hilp.agents.domains.minigrid import TASKS, MiniGridDomain  # noqa: E402
+from hilp.agents.domains.minigrid import TASKS, MiniGridDomain, MiniGridSettings  # noqa: E402
 from hilp.agents.record import record  # noqa: E402
 from hilp.agents.solver import attempt  # noqa: E402
 from hilp.logic.check import score  # noqa: E402
@@ -262,18 +262,18 @@ def test_a_learning_trial_adds_the_shaping_to_the_option_reward():
 
 def test_a_full_hand_counts_as_steps_from_an_object_to_pick_up():
     """MiniGrid picks up only with an empty hand: toward a key with a ball in hand the shaping
-    distance is HAND more than the grid distance, so the drop that frees the hand earns
-    ``shaping × HAND``; toward a door the hand does not count."""
-    from hilp.agents.domains.minigrid import HAND
+    distance is ``hand`` more than the grid distance, so the drop that frees the hand earns
+    ``shaping × hand``; toward a door the hand does not count."""
 
-    d = MiniGridDomain("MiniGrid-BlockedUnlockPickup-v0")
-    d.reset(seed=0)
-    assert reach(d, "ball_blue").success
-    d.begin(atom("reach", "key_green"))
-    (kx, ky), (ax, ay) = d.u.memory.objects(d.u.inner)["key_green"][1], d.u.inner.agent_pos
-    assert d._target_distance() == abs(kx - ax) + abs(ky - ay) + HAND
-    drop = d.step(d.u.inner.actions.drop)
-    assert d.u.inner.carrying is None and drop.shaping == d.settings.shaping * HAND
+    for hand in (2, 3, 0):
+        d = MiniGridDomain("MiniGrid-BlockedUnlockPickup-v0", MiniGridSettings(hand=hand))
+        d.reset(seed=0)
+        assert reach(d, "ball_blue").success
+        d.begin(atom("reach", "key_green"))
+        (kx, ky), (ax, ay) = d.u.memory.objects(d.u.inner)["key_green"][1], d.u.inner.agent_pos
+        assert d._target_distance() == abs(kx - ax) + abs(ky - ay) + hand
+        drop = d.step(d.u.inner.actions.drop)
+        assert d.u.inner.carrying is None and drop.shaping == d.settings.shaping * hand
     assert reach(d, "ball_blue").success
     d.begin(atom("reach", "door_green"))
     (x, y), (ax, ay) = d.u.memory.objects(d.u.inner)["door_green"][1], d.u.inner.agent_pos
