@@ -1,7 +1,7 @@
 """What makes MiniGrid's learned option work: its DQN settings and the shaping term, ablated.
 
     .venv/bin/python benchmarks/minigrid_options.py [--world ID] [--steps N] [--every N] [--evals N]
-        [--seed S] [--variants default no-shaping no-hand room-dqn]
+        [--seed S] [--pretrain-worlds IDS] [--variants default no-shaping no-hand room-dqn]
 
 Each variant pre-trains a fresh shared option (:meth:`MiniGridDomain.pretrain`, as ``hilp train
 --pretrain N`` does) and, every ``--every`` steps, measures its greedy success on ``--evals``
@@ -23,6 +23,7 @@ import argparse
 import sys
 import time
 from collections import Counter
+from dataclasses import replace
 
 VARIANTS = ("default", "no-shaping", "no-hand", "room-dqn")
 
@@ -84,6 +85,7 @@ def main(argv=None) -> int:
     p.add_argument("--every", type=int, default=25_000, help="steps between measurements (default 25000)")
     p.add_argument("--evals", type=int, default=300, help="subtasks per measurement (default 300)")
     p.add_argument("--seed", type=int, default=0, help="the option's and the layouts' seed (default 0)")
+    p.add_argument("--pretrain-worlds", default="", metavar="IDS", help="other MiniGrid ids, comma-separated, whose layouts pre-training takes turns with --world's (--minigrid-pretrain-worlds; default none)")
     p.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=VARIANTS, help="which variants (default all)")
     args = p.parse_args(argv)
     try:
@@ -93,7 +95,7 @@ def main(argv=None) -> int:
         return 2
     rows = []
     for variant in args.variants:
-        d = MiniGridDomain(args.world, settings_for(variant))
+        d = MiniGridDomain(args.world, replace(settings_for(variant), pretrain_worlds=args.pretrain_worlds))
         option = d.make_option(None, args.seed)
         wall, done, point = 0.0, 0, 0
         while done < args.steps:

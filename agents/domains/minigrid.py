@@ -30,7 +30,7 @@ episode (:meth:`MiniGridDomain.pretrain`). Not here: hindsight relabelling.
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 from typing import Optional
@@ -43,6 +43,7 @@ try:
 except ImportError as _err:  # the optional extra is missing: the registry reports this line
     raise ImportError(str(_err)) from None
 from hilp.agents.option_config import OptionConfig
+from hilp.envs.minigrid.env import make_inner
 from hilp.envs.minigrid.labels import KINDS, PORTABLE, ROOM, START, room_cells, walkable
 from hilp.envs.minigrid.oracle import plan
 from hilp.logic.errors import InputError
@@ -88,6 +89,7 @@ class MiniGridOptionConfig(OptionConfig):
 class MiniGridSettings:
     budget: int = 40  # low-level steps one trial of the option may take (a room of DoorKey-8x8 is crossed in under 20)
     shaping: float = 0.5  # the learned option's shaping reward per grid step it comes nearer its target (potential-based: what it gains it loses going back); 0 turns it off
+    pretrain_worlds: str = ""  # --pretrain: other MiniGrid ids (comma-separated) whose layouts pre-training takes turns with the run's world's (the option is shared by every task); empty: the run's world alone
     hand: int = 2  # shaping: a full hand counts as this many grid steps more from an object to pick up (a drop, a turn back); 0: the hand does not count
     doubted_trials: int = 1  # trials, instead of K, of an attempt the agent doubts: its rules say it fails, or the subtask's recent trials all failed after more than N attempts (0: K)
     option: MiniGridOptionConfig = field(default_factory=MiniGridOptionConfig)  # the learned option's DQN (on MiniGrid these take the place of hilp train's --option-*)
@@ -147,6 +149,7 @@ class MiniGridDomain:
         self._located: Optional[tuple] = None  # (name, _locate(name)) since the last step or restore
         self._won = False
         self.looked = 0  # env steps spent looking around after reaching a room, since construction
+        self.pretrain_world_ids()  # a bad id fails here, before any work
         self.env.reset(seed=0)  # a world from the start, as the other domains have (the goal names its object)
 
     @classmethod
@@ -342,7 +345,8 @@ class MiniGridDomain:
 
     def pretrain(self, option, steps: int, seed: int, progress=None) -> int:
         """Pre-train the shared option for about ``steps`` low-level steps (the last trial runs to
-        its end) on subgoals it can reach: in layouts drawn from ``seed``, trial after trial toward
+        its end) on subgoals it can reach: in layouts drawn from ``seed`` (of the run's world, taking
+        turns, a layout each, with those of ``settings.pretrain_worlds``), trial after trial toward
         a target on a seen way from where the agent is (``connect`` or ``lock``: a key, a door —
         a locked one too, key in hand or not —, a room, the goal), learning from every step (:func:`hilp.agents.solver.run_trial`),
         a new layout when the episode ends or nothing is reachable. Returns the env steps taken,
@@ -352,26 +356,40 @@ class MiniGridDomain:
         from hilp.agents.solver import run_trial
 
         rng = np.random.default_rng([seed, 7])
-        done = idle = 0
+        worlds = [self] + [MiniGridDomain(w, replace(self.settings, pretrain_worlds="")) for w in self.pretrain_world_ids()]
+        done = idle = layouts = 0
         fresh = True
+        d = self
         while done < steps:
             if idle >= IDLE_ROUNDS:  # layouts where nothing can be tried: stop rather than spin
                 log.warning("minigrid pre-training stopped after %d steps: %d rounds in a row found nothing to try", done, idle)
                 break
             if fresh:
-                self.reset(seed=int(rng.integers(2**31)))
+                d = worlds[layouts % len(worlds)]  # the worlds take turns, a layout each
+                d.reset(seed=int(rng.integers(2**31)))
+                layouts += 1
                 fresh = False
-            pool = self._near(self.state())
+            pool = d._near(d.state())
             if not pool:
                 fresh, idle = True, idle + 1
                 continue
-            trial = run_trial(self, pool[int(rng.integers(len(pool)))], option, self.budget, rng, learn=True)
+            trial = run_trial(d, pool[int(rng.integers(len(pool)))], option, d.budget, rng, learn=True)
             done += trial.steps
             idle = idle + 1 if trial.steps == 0 else 0
-            fresh = self.truncated or self.solved or bool(self.u.terminated) or idle > 0
+            fresh = d.truncated or d.solved or bool(d.u.terminated) or idle > 0
             if progress is not None:
                 progress(done)
         return done
+
+    def pretrain_world_ids(self) -> list:
+        """``settings.pretrain_worlds`` as a list of ids (an :class:`InputError` for an id that is not a registered MiniGrid env)."""
+        ids = [w.strip() for w in self.settings.pretrain_worlds.split(",") if w.strip()]
+        for w in ids:
+            try:
+                make_inner(w)
+            except InputError as err:
+                raise InputError("--minigrid-pretrain-worlds", str(err)) from None
+        return [w for w in ids if w != self.world]
 
     # -- hilp record and hilp render -------------------------------------------------------------
     def explore(self, rng: np.random.Generator) -> Atom:

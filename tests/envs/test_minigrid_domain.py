@@ -171,6 +171,25 @@ def test_pretraining_trains_the_shared_option_on_reachable_subgoals():
     assert d.pretrain(option, 0, seed=0) == 0
 
 
+def test_pretraining_takes_turns_with_the_layouts_of_other_worlds(monkeypatch):
+    """--minigrid-pretrain-worlds: the layouts of pre-training alternate between the run's world and
+    the others named, all steps counted; a name that is not a MiniGrid id fails at construction."""
+    from hilp.agents.domains.minigrid import MiniGridOptionConfig, MiniGridSettings
+    from hilp.logic.errors import InputError
+
+    worlds = []
+    reset = MiniGridDomain.reset
+    monkeypatch.setattr(MiniGridDomain, "reset", lambda self, seed: (worlds.append(self.world), reset(self, seed))[1])
+    settings = MiniGridSettings(option=MiniGridOptionConfig(learning_starts=32), pretrain_worlds="MiniGrid-Empty-5x5-v0, MiniGrid-DoorKey-5x5-v0")
+    d = MiniGridDomain("MiniGrid-DoorKey-5x5-v0", settings)
+    option = d.make_option(None, seed=0)
+    n = d.pretrain(option, 600, seed=0)
+    assert 600 <= n < 600 + d.budget + 4 and option.steps > 0
+    assert worlds[:4] == ["MiniGrid-DoorKey-5x5-v0", "MiniGrid-Empty-5x5-v0"] * 2  # the run's world named again is not doubled
+    with pytest.raises(InputError, match="pretrain-worlds.*MiniGrid-Nope-v0"):
+        MiniGridDomain("MiniGrid-DoorKey-5x5-v0", MiniGridSettings(pretrain_worlds="MiniGrid-Nope-v0"))
+
+
 def test_pretraining_stops_where_nothing_can_be_tried(caplog):
     from hilp.agents.options import OptionConfig
 
