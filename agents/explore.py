@@ -103,6 +103,8 @@ def direct(start: frozenset, goal: frozenset, nodes: dict, known: frozenset, ent
            predict: Optional[Callable] = None) -> tuple:
     """(next subgoal, why, frontier target) — toward the goal, toward the frontier, or (None, "none", None).
 
+    A frontier subgoal is a candidate from a search state only where the domain offers it in that
+    state (``offer(state, known)``): MiniGrid offers no trial toward the object in hand.
     ``target`` is the frontier pair (state key, subgoal) chosen earlier in the episode: it is kept
     while the model still reaches its state, so the walk does not flip between equally good
     frontiers as the search's start moves."""
@@ -122,9 +124,10 @@ def direct(start: frozenset, goal: frozenset, nodes: dict, known: frozenset, ent
     candidates = []  # (state key, frontier subgoal, tries), breadth-first: nearest first
     for k, node in nodes.items():
         here = current_subgoal(node.state, signature)
-        for f in sorted(frontier, key=str):
-            if f != here and related(props, here, f):
-                candidates.append((k, f, tries.get((k, str(f)), 0)))
+        near = [f for f in sorted(frontier, key=str) if f != here and related(props, here, f)]
+        if near:
+            runnable = set(offer(node.state, props))  # what the domain can run from that state (not an object in hand, say)
+            candidates += [(k, f, tries.get((k, str(f)), 0)) for f in near if f in runnable]
     if not candidates:
         return None, "none", None
     expected = set()

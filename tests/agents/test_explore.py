@@ -32,6 +32,20 @@ def test_without_a_plan_the_frontier_room_is_tried_until_tries_run_out(locked_ma
     assert agent.target is None
 
 
+def test_a_frontier_subgoal_is_tried_only_from_a_state_the_domain_can_run_it_from(locked_map):
+    """The frontier is what the domain offers over the known properties; from each search state only
+    those the domain offers there are candidates (MiniGrid offers no trial toward the object in hand)."""
+    domain = RoomDomain(locked_map, ROOM)
+    agent = ILPAgent(domain, SMALL, rules=rules_from_text(NO_LOCK, domain.signature))
+    state = domain.reset(seed=0)
+    agent.known = state
+    assert agent.plan_step(state) == (atom("reach_room", 2), "frontier")
+    offer = domain.subgoals
+    domain.subgoals = lambda s, known=frozenset(): [g for g in offer(s, known) if not s or g != atom("reach_room", 2)]
+    agent.target = None
+    assert agent.plan_step(state) == (None, "none")
+
+
 def test_frontier_rooms_are_those_named_by_a_property_and_rarely_entered(locked_map):
     domain = RoomDomain(locked_map)
     state = domain.reset(seed=0)
