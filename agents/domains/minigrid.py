@@ -189,10 +189,12 @@ class MiniGridDomain:
     def subgoals(self, state: frozenset, known: frozenset = frozenset()) -> list:
         """``reach`` of the objects and rooms named in the state and in ``known`` (never
         ``start``, never a room either calls ``explored``: there is nothing left to see in it;
-        never the object the state says is carried: no trial can start toward what is in hand)."""
+        never the object the state says is carried: no trial can start toward what is in hand;
+        never the place the state says the agent is at, ``reach(X)`` itself, as robot navigation:
+        standing in a door, a step of turning "reached" it again)."""
         held = {a.args[0] for a in state if a.pred == "carrying"}
         return [g for g in self._offer(state, known)
-                if g.args[0] not in held and atom("explored", g.args[0]) not in state and atom("explored", g.args[0]) not in known]
+                if g not in state and g.args[0] not in held and atom("explored", g.args[0]) not in state and atom("explored", g.args[0]) not in known]
 
     def save(self):
         return self.u.get_state(), self._won

@@ -71,7 +71,10 @@ def test_reference_rules_are_exact_on_a_recorded_log_of_every_task(world):
     d = MiniGridDomain(world)
     rules = load_rules(MiniGridDomain.rules_dir() / "reference.lp", d.signature)
     log = list(record(d, episodes=3, seed=1))
-    assert any(t.success for t in log) and not all(t.success for t in log)
+    assert any(t.success for t in log)
+    # MultiRoom's doors are shut, never locked: whatever has been seen can be reached, so its logs
+    # hold no failure (the trials toward the place the agent stood at were its only ones)
+    assert world == "MiniGrid-MultiRoom-N4-S5-v1" or not all(t.success for t in log)
     got = score(Simulator(rules, d.signature), log)
     assert got.precondition_accuracy == 1.0 and got.next_state_accuracy == 1.0
 
@@ -124,6 +127,7 @@ def test_a_room_is_a_place_to_reach_and_look_around_in():
     assert atom("carrying", "key_yellow") in d.state() and atom("reach", "key_yellow") not in d.subgoals(d.state())  # no trial toward what is in hand
     assert reach(d, "door_yellow").success
     state = d.state()
+    assert atom("reach", "door_yellow") in state and atom("reach", "door_yellow") not in d.subgoals(state)  # not where it stands
     assert atom("connect", "door_yellow", "goal") not in state
     assert {atom("connect", "door_yellow", "room1"), atom("connect", "door_yellow", "room2")} <= state
     # the room left behind is seen whole, so it is no subgoal; the room beyond the door is one
