@@ -144,7 +144,10 @@ def greedy_episode(agent, seed: int) -> dict:
     out = {"success": False, "env_steps": 0, "high_steps": 0, "return": 0.0}
     for _ in range(c.t_max):
         agent.known |= observed_properties(state, d.signature)
-        p = agent.choose(state, d.subgoals(state), 0.0)
+        offered = d.subgoals(state)
+        if not offered:  # nothing the world can run from here: the episode ends
+            break
+        p = agent.choose(state, offered, 0.0)
         here = current_subgoal(state, d.signature)
         t = attempt(d, p, agent.option, c.trials, d.budget, agent.rng, learn=False).transition
         done = goal_holds(goal, t.next_state)

@@ -106,6 +106,8 @@ class Hierarchy:
         for _ in range(c.t_max):
             self.known |= observed_properties(state, d.signature)
             offered = d.subgoals(state)
+            if not offered:  # nothing the world can run from here (all it has seen is in hand, say): the episode ends
+                break
             p = self.choose(state, offered, eps)
             here = current_subgoal(state, d.signature)
             expect = self.expects(state, p)

@@ -188,6 +188,8 @@ class ILPAgent(Hierarchy):
         out = EpisodeResult(True, False, 0.0, 0, 0, eps)
         for _ in range(c.t_max):
             offered = d.subgoals(state)
+            if not offered:  # nothing on offer in the model's state: the model episode ends
+                break
             p = self.q.act(state, offered, eps, self.rng)
             here = current_subgoal(state, d.signature)
             pred = self.model.predict(state, p)

@@ -74,3 +74,19 @@ def test_sdrl_state_round_trips_through_a_checkpoint(open_map):
     copy.load(agent.tensors(), agent.to_json())
     assert copy.to_json() == agent.to_json()
     assert (agent.trans or agent.fails) and agent.stats["calls"] > 0
+
+
+def test_an_episode_ends_where_the_world_offers_nothing_to_try(locked_map):
+    """A world whose offer is empty (MiniGrid with only the object in hand and the agent's own place
+    seen, say): real, model and evaluation episodes end there, unsolved, with no attempt."""
+    from hilp.agents.evaluate import greedy_episode
+    from hilp.agents.hdqn import HDQNAgent
+
+    for make in (lambda d: ILPAgent(d, SMALL, rules=load_rules(shipped("room", "reference.lp"), d.signature)), lambda d: HDQNAgent(d, SMALL, seed=0)):
+        domain = RoomDomain(locked_map, ROOM)
+        domain.subgoals = lambda state, known=frozenset(): []
+        agent = make(domain)
+        results = agent.episode(1)
+        assert results and not results[0].success and results[0].high_steps == 0 and results[0].env_steps == 0
+        assert all(r.high_steps == 0 for r in results)
+        assert greedy_episode(agent, seed=0)["high_steps"] == 0
