@@ -43,7 +43,7 @@ try:
 except ImportError as _err:  # the optional extra is missing: the registry reports this line
     raise ImportError(str(_err)) from None
 from hilp.agents.option_config import OptionConfig
-from hilp.envs.minigrid.env import make_inner
+from hilp.envs.minigrid.env import check_world
 from hilp.envs.minigrid.labels import KINDS, PORTABLE, ROOM, START, room_cells, walkable
 from hilp.envs.minigrid.oracle import plan
 from hilp.logic.errors import InputError
@@ -388,7 +388,7 @@ class MiniGridDomain:
         ids = [w.strip() for w in self.settings.pretrain_worlds.split(",") if w.strip()]
         for w in ids:
             try:
-                make_inner(w)
+                check_world(w)
             except InputError as err:
                 raise InputError("--minigrid-pretrain-worlds", str(err)) from None
         return [w for w in ids if w != self.world]

@@ -16,11 +16,16 @@ from .labels import START, Memory, label
 _NOT_WORLD = frozenset({"action_space", "observation_space", "spec", "window", "clock", "metadata", "render_mode", "_np_random", "_np_random_seed"})
 
 
-def make_inner(world: str):
-    """The registered MiniGrid env ``world``, unwrapped; an :class:`InputError` for any other id."""
+def check_world(world: str) -> None:
+    """An :class:`InputError` unless ``world`` is a registered MiniGrid env id (nothing is built)."""
     if not world.startswith("MiniGrid-") or world not in gym.registry:
         known = sorted(k for k in gym.registry if k.startswith("MiniGrid-"))
         raise InputError(world, f"not a registered MiniGrid env id (e.g. {', '.join(known[:3])}, ...; {len(known)} in all)")
+
+
+def make_inner(world: str):
+    """The registered MiniGrid env ``world``, unwrapped; an :class:`InputError` for any other id."""
+    check_world(world)
     return gym.make(world).unwrapped
 
 
