@@ -108,12 +108,36 @@ def test_an_episode_ends_when_minigrid_max_steps_are_spent():
     assert not d.truncated
     agent = HDQNAgent(d, AgentConfig(trials=3, t_max=10_000), seed=0)
     result = agent.episode(1)[0]
-    # the episode stops after the attempt in which the limit ran out: at most one attempt over it
-    assert result.success or (d.truncated and result.env_steps > limit - 3 * d.budget)
-    assert result.env_steps <= limit + 3 * d.budget and result.high_steps < 10_000
+    # the episode stops at the step the limit runs out, inside a trial if need be: no step over it
+    # (the four look-around turns of reset count against the limit, not in env_steps)
+    assert result.success or d.truncated
+    assert result.env_steps <= limit and result.high_steps < 10_000
     log = list(record(MiniGridDomain(TASKS[0]), episodes=2, seed=0))
     for ep in (0, 1):
-        assert sum(t.steps for t in log if t.episode == ep) <= limit + MiniGridDomain.record_budget
+        assert sum(t.steps for t in log if t.episode == ep) <= limit
+
+
+def test_no_trial_of_an_attempt_runs_past_the_episode_limit():
+    """K trials of an option that never succeeds stop where MiniGrid's max_steps are spent: the
+    hierarchy gets the steps a flat agent gets, not a last attempt of K more budgets."""
+
+    class Spin:
+        reads_input = False
+
+        def begin(self, subgoal, x):
+            return True
+
+        def act(self, x, rng, explore, epsilon):
+            return 0  # turn left: never reaches anything
+
+    d = MiniGridDomain("MiniGrid-MultiRoom-N4-S5-v1")  # max_steps 80, a trial's budget 40
+    d.reset(seed=0)
+    limit, spent = d.u.inner.max_steps, d.u.inner.step_count
+    target = next(p for p in d.subgoals(d.state()))
+    att = attempt(d, target, Spin(), 10, d.budget, np.random.default_rng(0))
+    assert d.truncated and not att.transition.success
+    assert att.transition.steps == limit - spent  # 10 trials of 40 would have been 400
+    assert len(att.trials) == 2 and att.trials[-1].steps == limit - spent - d.budget
 
 
 def test_a_room_is_a_place_to_reach_and_look_around_in():
