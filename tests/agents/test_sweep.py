@@ -249,12 +249,14 @@ def test_cells_run_with_other_settings_are_refused(reference, tmp_path, capsys):
 def test_shipped_configurations_load_and_list(capsys):
     assert main(["sweep", "--list"]) == 0
     listed = capsys.readouterr().out
-    for name in ("room", "room-transfer", "room-subtasks", "nav", "nav-transfer"):
+    for name in ("room", "room-transfer", "room-subtasks", "nav", "nav-transfer", "minigrid", "minigrid-doorkey", "minigrid-transfer"):
         assert name in listed
     from hilp.commands.sweep import shipped
 
     room = sweep_config.load(shipped()["room"])
     assert len(room.cells) == 45 and {c.episodes for c in room.cells} == {150}
+    minigrid = sweep_config.load(shipped()["minigrid"])  # 4 tasks x 2 agents x 3 seeds
+    assert len(minigrid.cells) == 24 and {c.episodes for c in minigrid.cells} == {60}
 
 
 def test_ray_missing_says_how_to_install(reference, tmp_path, capsys, monkeypatch):
