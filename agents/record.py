@@ -2,7 +2,8 @@
 
 Each episode resets the world (seeded from ``seed``), then attempts subgoals drawn by the domain's
 explorer (:meth:`Domain.explore`) with the domain's oracle low level through the subtask solver,
-until the task is done or ``domain.record_subgoals`` attempts were made. The oracle knows the
+until the task is done, the world's episode limit is spent (an attempt that the limit cut short
+is not logged: it says nothing of its subgoal), or ``domain.record_subgoals`` attempts were made. The oracle knows the
 world, so one trial per attempt tells what K would; ``noise`` P records each would-be success as
 a failure with probability P (world restored), as an immature option fails in the paper.
 No torch here.
@@ -29,7 +30,8 @@ def record(domain: Domain, episodes: int = 20, seed: int = 0, noise: float = 0.0
         domain.reset(seed=int(rng.integers(2**31)))
         for _ in range(domain.record_subgoals):
             att = attempt(domain, domain.explore(rng), oracle, trials, domain.record_budget, rng, noise=noise)
-            yield replace(att.transition, episode=episode)
+            if not att.cut:  # a trial the episode's limit stopped says nothing of its subgoal: not logged
+                yield replace(att.transition, episode=episode)
             if domain.solved or domain.truncated:
                 break
         if on_episode is not None:

@@ -14,7 +14,8 @@ Every domain, every agent and ``hilp record``'s oracle runs go through these two
 - :func:`attempt` — up to K trials from one saved world (:meth:`Domain.save`), the world restored
   before each retry (none after a trial the domain calls blocked: it reached the subgoal's object
   where the subgoal cannot hold, as a locked door, and a retry from the same world would meet the
-  same), and none once the episode's limit is spent; the first success is kept, and when none succeeds the world is restored, so
+  same), and none once the episode's limit is spent (an attempt that fails so is :attr:`Attempt.cut`:
+  the limit, not the subgoal, ended it); the first success is kept, and when none succeeds the world is restored, so
   the transition's next state is its state (the rule-file contract's failures). ``epsilon(k, K)``
   gives the option's ε in trial k; every trial's outcome is in :attr:`Attempt.trials`. With
   ``noise`` > 0 a would-be success is recorded as a failure (world restored) with that probability,
@@ -53,6 +54,7 @@ class Attempt(NamedTuple):
     trials: tuple  # Trial per trial run, in order; only the last can be a success
     success_reward: float  # environment return of the successful trial (0.0 when none succeeded)
     goal_reached: bool  # the attempt succeeded and the env's task is done
+    cut: bool = False  # it failed as the episode's limit ran out (Domain.truncated): no outcome of the subgoal
 
     @property
     def outcomes(self) -> tuple:
@@ -129,4 +131,4 @@ def attempt(
         next_state = state
     total = int(reward) if float(reward).is_integer() else reward
     t = Transition(state, subgoal, next_state, success, total, steps, env=f"{domain.name}:{domain.world}")
-    return Attempt(t, tuple(done), done[-1].reward if success else 0.0, bool(success and domain.solved))
+    return Attempt(t, tuple(done), done[-1].reward if success else 0.0, bool(success and domain.solved), bool(not done[-1].success and domain.truncated))

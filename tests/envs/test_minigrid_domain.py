@@ -79,6 +79,30 @@ def test_reference_rules_are_exact_on_a_recorded_log_of_every_task(world):
     assert got.precondition_accuracy == 1.0 and got.next_state_accuracy == 1.0
 
 
+def test_an_attempt_the_episode_limit_cuts_short_is_not_logged(monkeypatch):
+    """With MultiRoom's limit at 20 steps the oracle's walks run into it: those attempts are no
+    failures of their subgoals, so hilp record leaves them out and the reference stays exact."""
+    import hilp.agents.record as recording
+    from hilp.agents.solver import attempt as solve
+
+    cut = []
+
+    def spy(*args, **kwargs):
+        att = solve(*args, **kwargs)
+        cut.append(att.cut)
+        return att
+
+    monkeypatch.setattr(recording, "attempt", spy)
+    d = MiniGridDomain("MiniGrid-MultiRoom-N4-S5-v1")
+    d.u.inner.max_steps = 20
+    log = list(recording.record(d, episodes=5, seed=0))
+    assert sum(cut) >= 3 and len(log) == len(cut) - sum(cut)
+    assert all(sum(t.steps for t in log if t.episode == e) <= 20 for e in range(5))
+    rules = load_rules(MiniGridDomain.rules_dir() / "reference.lp", d.signature)
+    got = score(Simulator(rules, d.signature), log)
+    assert got.precondition_accuracy == 1.0 and got.next_state_accuracy == 1.0
+
+
 def test_an_unknown_env_id_is_one_error_line(tmp_path):
     done = subprocess.run([sys.executable, "-m", "hilp", "record", "--env", "minigrid", "--world", "MiniGrid-NoSuchTask-v0", "-o", str(tmp_path / "x.jsonl")], capture_output=True, text=True)
     assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1 and "MiniGrid-NoSuchTask-v0" in done.stderr
@@ -135,7 +159,7 @@ def test_no_trial_of_an_attempt_runs_past_the_episode_limit():
     limit, spent = d.u.inner.max_steps, d.u.inner.step_count
     target = next(p for p in d.subgoals(d.state()))
     att = attempt(d, target, Spin(), 10, d.budget, np.random.default_rng(0))
-    assert d.truncated and not att.transition.success
+    assert d.truncated and not att.transition.success and att.cut
     assert att.transition.steps == limit - spent  # 10 trials of 40 would have been 400
     assert len(att.trials) == 2 and att.trials[-1].steps == limit - spent - d.budget
 
