@@ -3,9 +3,10 @@
 Each episode resets the world (seeded from ``seed``), then attempts subgoals drawn by the domain's
 explorer (:meth:`Domain.explore`) with the domain's oracle low level through the subtask solver,
 until the task is done, the world's episode limit is spent (an attempt that the limit cut short
-is not logged: it says nothing of its subgoal), or ``domain.record_subgoals`` attempts were made. The oracle knows the
-world, so one trial per attempt tells what K would; ``noise`` P records each would-be success as
-a failure with probability P (world restored), as an immature option fails in the paper.
+is not logged: it says nothing of its subgoal), or ``domain.record_subgoals`` attempts were made.
+The oracle knows the world, so one trial per attempt tells what K would; ``noise`` P records each
+would-be success as a failure with probability P (world restored), as an immature option fails in
+the paper.
 No torch here.
 """
 

@@ -5,18 +5,19 @@ Every domain, every agent and ``hilp record``'s oracle runs go through these two
 - :func:`run_trial` — one trial toward a subgoal from wherever the world is: the policy acts, the
   domain steps, until the domain says the option terminated (:attr:`Step.ended`: its subgoal holds
   or it cannot go on), the policy gives up (an action of None, or ``begin`` refusing the start
-  state), ``budget`` steps are spent, or the world's own episode limit is
-  (:attr:`Domain.truncated`: MiniGrid's ``max_steps``). With ``learn`` every step goes to the option with the
-  intrinsic reward of eq. (1) — η on the step its subgoal holds, the environment's reward
-  otherwise, plus the domain's shaping term (:attr:`Step.shaping`, 0 but on MiniGrid) —
-  terminal when the option terminated, truncated at the budget or the episode's limit; after a failed learning trial
-  the domain's hindsight hook (:meth:`Domain.relabel`) may store it relabelled.
+  state), ``budget`` steps are spent, or the world's own episode limit is (:attr:`Domain.truncated`:
+  MiniGrid's ``max_steps``). With ``learn`` every step goes to the option with the intrinsic
+  reward of eq. (1) — η on the step its subgoal holds, the environment's reward otherwise, plus the
+  domain's shaping term (:attr:`Step.shaping`, 0 but on MiniGrid) — terminal when the option
+  terminated, truncated at the budget or the episode's limit; after a failed learning trial the
+  domain's hindsight hook (:meth:`Domain.relabel`) may store it relabelled.
 - :func:`attempt` — up to K trials from one saved world (:meth:`Domain.save`), the world restored
   before each retry (none after a trial the domain calls blocked: it reached the subgoal's object
   where the subgoal cannot hold, as a locked door, and a retry from the same world would meet the
-  same), and none once the episode's limit is spent (an attempt that fails so is :attr:`Attempt.cut`:
-  the limit, not the subgoal, ended it); the first success is kept, and when none succeeds the world is restored, so
-  the transition's next state is its state (the rule-file contract's failures). ``epsilon(k, K)``
+  same), and none once the episode's limit is spent (an attempt that fails so is
+  :attr:`Attempt.cut`: the limit, not the subgoal, ended it); the first success is kept, and when
+  none succeeds the world is restored, so the transition's next state is its state (the rule-file
+  contract's failures). ``epsilon(k, K)``
   gives the option's ε in trial k; every trial's outcome is in :attr:`Attempt.trials`. With
   ``noise`` > 0 a would-be success is recorded as a failure (world restored) with that probability,
   drawn from ``rng``, as an immature option fails in the paper (``hilp record --noise``).
