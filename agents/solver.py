@@ -80,14 +80,14 @@ def run_trial(domain: Domain, subgoal: Atom, policy: Policy, budget: int, rng: n
         steps += step.frames
         ret += step.reward
         x2 = domain.option_input(subgoal) if reads else None
+        spent = domain.truncated  # the episode's steps are spent: a flat agent would stop here too
         if learn:
-            cut = steps >= budget or domain.truncated
-            policy.observe(x, a, policy.eta if step.success else step.reward + step.shaping, x2, step.ended, cut and not step.ended, rng)
+            policy.observe(x, a, policy.eta if step.success else step.reward + step.shaping, x2, step.ended, (steps >= budget or spent) and not step.ended, rng)
             actions.append(a)
         if step.ended:
             success, blocked = step.success, step.blocked
             break
-        if domain.truncated:  # the episode's steps are spent: a flat agent would stop here too
+        if spent:
             break
         x = x2
     if learn and not success:

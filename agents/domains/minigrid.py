@@ -193,8 +193,12 @@ class MiniGridDomain:
         never the place the state says the agent is at, ``reach(X)`` itself, as robot navigation:
         standing in a door, a step of turning "reached" it again)."""
         held = {a.args[0] for a in state if a.pred == "carrying"}
-        return [g for g in self._offer(state, known)
-                if g not in state and g.args[0] not in held and atom("explored", g.args[0]) not in state and atom("explored", g.args[0]) not in known]
+        out = []
+        for g in self._offer(state, known):
+            seen_all = atom("explored", g.args[0])
+            if g not in state and g.args[0] not in held and seen_all not in state and seen_all not in known:
+                out.append(g)
+        return out
 
     def save(self):
         return self.u.get_state(), self._won
