@@ -257,6 +257,9 @@ def test_shipped_configurations_load_and_list(capsys):
     assert len(room.cells) == 45 and {c.episodes for c in room.cells} == {150}
     minigrid = sweep_config.load(shipped()["minigrid"])  # 4 tasks x 2 agents x 3 seeds
     assert len(minigrid.cells) == 24 and {c.episodes for c in minigrid.cells} == {60}
+    transfer = sweep_config.load(shipped()["minigrid-transfer"], strict=False)  # 2 targets x 2 variants x 3 seeds; refs unresolved
+    assert len(transfer.cells) == 12
+    assert {c.world for c in transfer.cells} == {"MiniGrid-KeyCorridorS3R3-v0", "MiniGrid-UnlockPickup-v0"}
 
 
 def test_ray_missing_says_how_to_install(reference, tmp_path, capsys, monkeypatch):
