@@ -1,6 +1,7 @@
 """The MiniGrid benchmark scripts: minigrid_ppo.py (the flat PPO baseline's criterion, its resumable cells,
-its message without SB3) and minigrid_frames.py (its sweep configurations are hilp sweep's, with the
-cells the issue asks for)."""
+its message without SB3), minigrid_frames.py (its sweep configurations are hilp sweep's, with the
+cells the issue asks for) and minigrid_rules.py (recorded logs scored by the reference and by what
+hilp induce learns from them)."""
 
 import csv
 import importlib.util
@@ -102,3 +103,22 @@ def test_the_transfer_sweep_starts_from_the_doorkey_ilp_cell_of_the_same_seed(tm
         flag = "--from" if c.name == "ilp+from" else "--rules"
         ref = c.argv()[c.argv().index(flag) + 1]
         assert "MiniGrid-DoorKey-8x8-v0" in ref and f"seed={c.seed}" in ref
+
+
+def test_the_rules_benchmark_scores_the_reference_and_the_learned_rules_on_other_seeds(tmp_path):
+    pytest.importorskip("minigrid")
+    out, figures = tmp_path / "rules", tmp_path / "rules.json"
+    argv = [sys.executable, str(BENCHMARKS / "minigrid_rules.py"), "--worlds", "MiniGrid-DoorKey-5x5-v0",
+            "--seeds", "0", "1", "--episodes", "2", "--out", str(out), "--json", str(figures)]
+    done = subprocess.run(argv, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    rows = json.loads(figures.read_text())["rows"]
+    assert [(r["seed"], "learned" in r) for r in rows] == [(0, False), (1, True)]  # learned from seed 0, scored on seed 1
+    assert all(r["reference"]["precondition"] == r["reference"]["next_state"] == 1.0 for r in rows)
+    assert rows[0]["reference"]["transitions"] > 0 and "#program precondition." in (out / "learned.lp").read_text()
+    assert "reference 1.000 / 1.000 on every log: yes" in done.stdout
+    logs = {p: p.stat().st_mtime_ns for p in out.glob("*-[01].jsonl")}
+    assert len(logs) == 2
+    again = subprocess.run(argv, capture_output=True, text=True, timeout=300)  # the logs are kept: a rerun only scores
+    assert again.returncode == 0 and {p: p.stat().st_mtime_ns for p in out.glob("*-[01].jsonl")} == logs
+    assert json.loads(figures.read_text())["rows"][1]["reference"] == rows[1]["reference"]
