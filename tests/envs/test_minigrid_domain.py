@@ -1,5 +1,6 @@
 """The minigrid domain: labelling from seen cells only, the oracle, save/restore, the reference rules on every task."""
 
+import json
 import subprocess
 import sys
 
@@ -349,3 +350,25 @@ def test_a_full_hand_counts_as_steps_from_an_object_to_pick_up():
     d.begin(atom("reach", "door_green"))
     (x, y), (ax, ay) = d.u.memory.objects(d.u.inner)["door_green"][1], d.u.inner.agent_pos
     assert d._target_distance() == abs(x - ax) + abs(y - ay)
+
+
+def test_hilp_train_on_doorkey_8x8_writes_the_usual_outputs(tmp_path):
+    """The issue's command, `hilp train --env minigrid --world MiniGrid-DoorKey-8x8-v0 --agent ilp
+    --episodes N --out DIR`, with the learned option (the default), shortened: the run folder a run
+    of any domain has, naming MiniGrid's world and rules in MiniGrid's signature."""
+    from hilp.cli import main
+    from hilp.logic.resources import shipped
+    from hilp.logic.rulefile import load_rules
+    from hilp.logic.signature import Signature
+
+    out = tmp_path / "run"
+    argv = ["train", "--env", "minigrid", "--world", "MiniGrid-DoorKey-8x8-v0", "--agent", "ilp", "--episodes", "2",
+            "--trials", "1", "--t-max", "4", "--seed", "0", "--out", str(out), "--no-progress"]
+    assert main(argv) == 0
+    for name in ("config.json", "rules.lp", "metrics.csv", "episodes.csv", "curve.png", "transitions.jsonl"):
+        assert (out / name).is_file(), name
+    config = json.loads((out / "config.json").read_text())
+    assert config["env"] == "minigrid" and config["world"] == "MiniGrid-DoorKey-8x8-v0" and config["option"] == "learned"
+    load_rules(out / "rules.lp", Signature.from_file(shipped("minigrid", "signature.lp")))  # clingo loads it in the signature's terms
+    assert sum(1 for _ in (out / "episodes.csv").open()) == 3  # a header and the two real episodes
+    assert list(out.glob("checkpoint*"))
