@@ -20,9 +20,10 @@ install: $(STAMP)
 demo: $(STAMP)
 	$(BIN)/python -m hilp demo
 
-# one pytest worker per core (pytest-xdist); `.venv/bin/python -m pytest` alone runs them in one process
+# one pytest worker per core (pytest-xdist); `.venv/bin/python -m pytest` alone runs them in one process.
+# loadgroup: tests marked with one xdist_group (the plug-in tests, which install a package) share a worker
 test: $(STAMP)
-	$(BIN)/python -m pytest -n auto
+	$(BIN)/python -m pytest -n auto --dist loadgroup
 
 BENCH_STAMP := $(VENV)/.installed-bench
 

@@ -16,6 +16,12 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 PLUGIN = ROOT / "tests" / "plugin"
+
+# Both plug-in modules pip-install and uninstall the same distribution in this environment: under
+# pytest-xdist (make test: --dist loadgroup) they run on one worker, one after the other, so that
+# no worker uninstalls it while another is using it.
+pytestmark = pytest.mark.xdist_group("tiny_line_plugin")
+
 FAST = ["--trials", "2", "--t-max", "6", "--option-learning-starts", "16", "--tiny-line-budget", "6", "--no-progress"]
 
 

@@ -12,6 +12,11 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent.parent
 PLUGIN = ROOT / "tests" / "plugin"
 
+# Both plug-in modules pip-install and uninstall the same distribution in this environment: under
+# pytest-xdist (make test: --dist loadgroup) they run on one worker, one after the other, so that
+# no worker uninstalls it while another is using it.
+pytestmark = pytest.mark.xdist_group("tiny_line_plugin")
+
 CONFIG = """\
 [train]
 env = "tiny_line"
