@@ -39,16 +39,22 @@ def run(argv: list) -> tuple[float, int]:
     return time.perf_counter() - start, usage.ru_maxrss // 1024
 
 
-def score(rules_path: Path, log: Path) -> dict:
-    """hilp check's figures of a rule file on a log."""
-    from hilp.logic.check import score as check
+def scorer(rules_path: Path):
+    """hilp check's figures of a rule file (read once, in MiniGrid's signature) on a log."""
     from hilp.logic.rulefile import load_rules
     from hilp.logic.signature import Signature
+
+    sig = Signature.from_file(ROOT / "rules" / "minigrid" / "signature.lp")
+    rules = load_rules(rules_path, sig)
+    return lambda log: score(rules, sig, log)
+
+
+def score(rules, sig, log: Path) -> dict:
+    from hilp.logic.check import score as check
     from hilp.logic.simulate import Simulator
     from hilp.logic.transitions import read_log
 
-    sig = Signature.from_file(ROOT / "rules" / "minigrid" / "signature.lp")
-    r = check(Simulator(load_rules(rules_path, sig), sig), read_log(log, sig))
+    r = check(Simulator(rules, sig), read_log(log, sig))
     return {"transitions": r.transitions, "successes": r.successes,
             "precondition": round(r.precondition_accuracy, 4), "next_state": round(r.next_state_accuracy, 4)}
 
@@ -64,7 +70,7 @@ def main(argv: list[str]) -> int:
     if len(args.seeds) < 2:
         p.error("--seeds: at least two (one to learn from, one to score on)")
     args.out.mkdir(parents=True, exist_ok=True)
-    reference = ROOT / "rules" / "minigrid" / "reference.lp"
+    reference = scorer(ROOT / "rules" / "minigrid" / "reference.lp")
     rows = []
     print("| task | seed | transitions | failures | reference: precondition | next state | learned: precondition | next state |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|")
@@ -74,14 +80,15 @@ def main(argv: list[str]) -> int:
             log = logs[world, seed] = args.out / f"{world}-{seed}.jsonl"
             if not log.is_file():
                 run(["record", "--env", "minigrid", "--world", world, "--episodes", str(args.episodes), "--seed", str(seed), "-o", str(log)])
-            rows.append({"world": world, "seed": seed, "reference": score(reference, log)})
+            rows.append({"world": world, "seed": seed, "reference": reference(log)})
     learn = args.out / "learn.jsonl"
     learn.write_text("".join(logs[w, args.seeds[0]].read_text(encoding="utf-8") for w in args.worlds), encoding="utf-8")
     learned = args.out / "learned.lp"
     seconds, peak = run(["induce", str(learn), "--signature", str(ROOT / "rules" / "minigrid" / "signature.lp"), "-o", str(learned)])
+    on_learned = scorer(learned)
     for row in rows:
         if row["seed"] != args.seeds[0]:
-            row["learned"] = score(learned, logs[row["world"], row["seed"]])
+            row["learned"] = on_learned(logs[row["world"], row["seed"]])
         ref, got = row["reference"], row.get("learned")
         cells = f"{got['precondition']:.3f} | {got['next_state']:.3f}" if got else "(learned from) | —"
         print(f"| {row['world']} | {row['seed']} | {ref['transitions']} | {ref['transitions'] - ref['successes']} | "
