@@ -18,6 +18,8 @@ weights choose the program (:func:`program`: each slot's argmax, ⊥ meaning no 
 made to end crisp: the softmax temperature is annealed (1 → 0.05), an entropy term ramped in pushes
 each slot to one-hot, a small sparsity term prices each slot that holds a clause, and several seeded
 restarts train side by side; they are ranked by the weighted errors of the programs they say.
+Each step's gradient is derived by hand (:func:`loss_and_grad`, the same values as autograd's on
+:func:`loss`): a few matrix products over all restarts' slots at once.
 """
 
 from __future__ import annotations
@@ -112,15 +114,60 @@ class Adam:
         self.t = 0
 
     @torch.no_grad()
-    def step(self) -> None:
+    def step(self, g: torch.Tensor) -> None:
         b1, b2 = self.betas
-        g = self.param.grad
         self.t += 1
         self.m.mul_(b1).add_(g, alpha=1 - b1)
         self.v.mul_(b2).addcmul_(g, g, value=1 - b2)
         m_hat = self.m / (1 - b1**self.t)
         v_hat = self.v / (1 - b2**self.t)
         self.param.sub_(self.lr * m_hat / (v_hat.sqrt() + self.eps))
+
+
+def loss(logits: torch.Tensor, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor, tau: float, entropy_weight: float, sparsity: float) -> torch.Tensor:
+    """The training loss per restart: BCE of the valuation, the entropy term, the sparsity term.
+
+    ``logits``: (restarts, slots, candidates + 1). What :func:`loss_and_grad` computes by hand.
+    """
+    omega = torch.softmax(logits / tau, dim=-1)
+    out = bce(valuation(m, omega), y, w)
+    return out + entropy_weight * entropy(omega) + sparsity * (1 - omega[..., -1]).sum(dim=-1)
+
+
+@torch.no_grad()
+def loss_and_grad(logits: torch.Tensor, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor, tau: float, entropy_weight: float, sparsity: float) -> tuple[torch.Tensor, torch.Tensor]:
+    """(:func:`loss` per restart, the gradient of its sum with respect to ``logits``), derived by
+    hand: the same values as autograd's (tests/learner/test_weights_and_extraction.py), in a few
+    large matrix products instead of a graph of small operations (about 3× faster a step).
+
+    With ``q_s`` a slot's valuation and ``p = 1 − Π_s (1 − q_s)``, ``∂p/∂q_s = Π_{s'≠s} (1 − q_s')``;
+    the slots of every restart are one (restarts · slots) × candidates matrix, so each direction is
+    one matrix product.
+    """
+    r, s, c1 = logits.shape
+    omega = torch.softmax(logits / tau, dim=-1)
+    slots = omega[..., :-1].reshape(r * s, c1 - 1)  # ⊥ (last) derives nothing
+    q = (m @ slots.T).view(-1, r, s)  # (examples, restarts, slots)
+    rest = 1.0 - q
+    none = torch.prod(rest, dim=-1)  # 1 − p: (examples, restarts)
+    p = 1.0 - none
+    pc = p.clamp(1e-6, 1 - 1e-6)
+    yy, ww = y[:, None], w[:, None] / w.sum()
+    total = -(ww * (yy * torch.log(pc) + (1 - yy) * torch.log(1 - pc))).sum(dim=0)
+    dp = -ww * (yy / pc - (1 - yy) / (1 - pc)) * ((p >= 1e-6) & (p <= 1 - 1e-6))
+    # ∂p/∂q_s = Π_{s'≠s} (1 − q_s') = (1 − p) / (1 − q_s) wherever dp is not 0: there 1 − p ≥ 1e-6,
+    # so every 1 − q_s ≥ 1e-6 too (a q_s of 1 makes p 1, outside the clamp, where dp is 0)
+    dq = (dp[..., None] * none[..., None] / rest.clamp_min(1e-30)).reshape(-1, r * s)  # (examples, restarts · slots)
+    domega = torch.zeros_like(omega)
+    domega[..., :-1] = (dq.T @ m).view(r, s, c1 - 1)
+    log_omega = torch.log(omega.clamp_min(1e-12))
+    norm = max(float(np.log(c1)), 1e-9)
+    total += entropy_weight * (-(omega * log_omega).sum(dim=-1)).mean(dim=-1) / norm
+    domega -= (entropy_weight / (s * norm)) * (log_omega + (omega > 1e-12))
+    total += sparsity * (1 - omega[..., -1]).sum(dim=-1)
+    domega[..., -1] -= sparsity
+    grad = omega * (domega - (domega * omega).sum(dim=-1, keepdim=True)) / tau  # through the softmax
+    return total, grad
 
 
 def fit(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, slots: int, seed: int, settings: TrainSettings = TrainSettings()) -> list[Fit]:
@@ -142,7 +189,7 @@ def fit(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, slots: int,
     decay = (settings.final_temperature / settings.temperature) ** (1.0 / max(settings.steps, 1))
     gen = torch.Generator().manual_seed(seed)
     init = [torch.randn(slots, c + 1, generator=torch.Generator().manual_seed(seed * 1000 + k)) for k in range(r)]
-    logits = (torch.stack(init) * settings.init_scale).requires_grad_()  # (restarts, slots, c + 1)
+    logits = torch.stack(init) * settings.init_scale  # (restarts, slots, c + 1)
     opt = Adam(logits, settings.lr)
     tau, epoch, last, same = settings.temperature, 0, None, 0
     for epoch in range(1, settings.steps + 1):
@@ -151,12 +198,8 @@ def fit(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, slots: int,
         order = torch.randperm(n, generator=gen) if n > settings.batch else None
         for start in range(0, n, settings.batch):
             rows = order[start : start + settings.batch] if order is not None else slice(None)
-            omega = torch.softmax(logits / tau, dim=-1)
-            loss = bce(valuation(m[rows], omega), y[rows], w[rows])
-            loss = loss + settings.entropy * ramp * entropy(omega) + settings.sparsity * (1 - omega[..., -1]).sum(dim=-1)
-            logits.grad = None
-            loss.sum().backward()
-            opt.step()
+            _, grad = loss_and_grad(logits, m[rows], y[rows], w[rows], tau, settings.entropy * ramp, settings.sparsity)
+            opt.step(grad)
         with torch.no_grad():
             top = torch.softmax(logits / tau, dim=-1).max(dim=-1)
         now = top.indices
@@ -165,7 +208,7 @@ def fit(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, slots: int,
         if same >= settings.patience and float(top.values.min()) >= settings.settled:
             break
     with torch.no_grad():
-        omega = torch.softmax(logits.detach() / tau, dim=-1)
+        omega = torch.softmax(logits / tau, dim=-1)
         final = bce(valuation(m, omega), y, w).tolist()
     fits = []
     for k in range(r):

@@ -277,13 +277,14 @@ class TaskLearner:
         would write. The root literals (``cur_act``, the subgoal, the deleted atom) stay.
         """
         clause, ids = ch.clause, self.coverage[str(ch.clause)]
-        labels, weights = self.examples.labels(), self.examples.weights()
         changed, dropped = True, 0
         while changed:
             changed = False
             shorter = [self.refiner.canonical(Clause(clause.head, clause.body[:i] + clause.body[i + 1 :])) for i in range(len(clause.body))]
             shorter = [c for c in shorter if c.is_safe() and self._keeps_root(c)]
-            same = [(c, got) for c, got in zip(shorter, self.coverage_of(shorter)) if self._as_good(got, ids, labels, weights)]
+            got = self.coverage_of(shorter)
+            labels, weights = self.examples.labels(), self.examples.weights()  # with the negatives met just now
+            same = [(c, g) for c, g in zip(shorter, got) if self._as_good(g, ids, labels, weights)]
             if same:
                 clause, ids = min(same, key=lambda e: (len(e[1]), simplicity(e[0])))
                 self.pool.setdefault(str(clause), clause)

@@ -7,12 +7,13 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from hilp.learner.induce import Settings, induce
+from hilp.learner.examples import build_tasks
+from hilp.learner.induce import Settings, induce, split
 from hilp.learner.target import TaskLearner
 from hilp.logic.check import score
 from hilp.logic.refinement import PRECONDITION, Refiner
 from hilp.logic.resources import shipped
-from hilp.logic.rulefile import load_rules
+from hilp.logic.rulefile import load_rules, rules_from_text
 from hilp.logic.signature import Signature
 from hilp.logic.simulate import Simulator
 
@@ -65,18 +66,29 @@ def test_on_a_noise_free_log_an_item_that_excludes_one_failure_stays():
     assert preconditions(induce(log, sig, replace(settings, failure_floor=0.01)).rules, sig) != reference
 
 
-def test_a_wrong_clause_that_derives_every_positive_is_searched_past(monkeypatch):
-    """The two-held-items log at 10 % noise, seed 0: the first search settles on
-    ``cur_act(X,Y), holds(I), needs_a(Y,I), needs_b(Z,I)``, which derives all 104 positives and
-    101 failures, far more than noise makes; the right clause is two literals below one of its
-    generalisations (``needs_b(Y,J)`` excludes nothing before ``holds(J)``), and no positive is
-    missed for the positives' widened search to start."""
+def test_a_wrong_clause_that_derives_every_positive_is_searched_past():
+    """The two-held-items log at 10 % noise, seed 0, with the learner's program set to
+    ``cur_act(X,Y), holds(I), needs_a(Y,I), needs_b(Z,I)`` (a clause a first search can settle on:
+    it derives every positive, and far more failures than noise makes). No positive is missed, so
+    the positives' widened search does not start; the right clause is two literals below one of
+    its generalisations (``needs_b(Y,J)`` excludes nothing before ``holds(J)``), which the search
+    past wrong clauses finds."""
     sig = Signature.from_file(syn.DATA / "hold" / "signature.lp")
-    log = syn.hold_log(1000, seed=0, noise=0.1)
+    train, _ = split(syn.hold_log(1000, seed=0, noise=0.1), 0.2, seed=0)  # as `hilp induce` trains
+    task = next(t for t in build_tasks(train, sig) if t.target.part == PRECONDITION)
+    learner = TaskLearner(task, sig, Settings(seed=0))
     reference = preconditions(load_rules(syn.DATA / "hold" / "reference.lp", sig), sig)
-    settings = Settings(seed=0, holdout=0.2)
-    result = induce(log, sig, settings)
-    assert preconditions(result.rules, sig) == reference
-    assert any(t.search.startswith("negatives:") for t in result.tasks)
-    monkeypatch.setattr(TaskLearner, "widen_negatives", lambda self, progress=None: None)
-    assert preconditions(induce(log, sig, settings).rules, sig) != reference
+    wrong = rules_from_text("#program precondition.\nopen_box(Y) :- cur_act(X,Y), holds(I), needs_a(Y,I), needs_b(Z,I).", sig).precondition[0]
+    learner.add([learner.refiner.canonical(wrong)])
+    learner.fit()
+    labels = learner.examples.labels()
+    assert [str(ch.clause) for ch in learner.program] == [str(learner.refiner.canonical(wrong))]
+    missed, wrongs = learner.unexplained()
+    assert not len(missed) and wrongs  # every positive derived, failures too
+    derived = learner.coverage[str(wrongs[0])]
+    assert (labels[derived] == 0).sum() > 50
+    learner.widen()
+    assert learner.stopped == ""  # nothing missed: the positives' search does not run
+    learner.widen_negatives()
+    assert {str(learner.refiner.canonical(ch.clause)) for ch in learner.program} == reference
+    assert learner.stopped.startswith("negatives:")
