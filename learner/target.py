@@ -53,6 +53,26 @@ def binomial_tail(k: int, n: int, p: float) -> float:
     return min(1.0, math.exp(top) * sum(math.exp(v - top) for v in logs))
 
 
+def beyond(labels: np.ndarray, weights: np.ndarray, old: np.ndarray, new: np.ndarray, miss: float) -> bool:
+    """Whether deriving the examples ``new`` (ids) instead of ``old`` errs less (a missed positive
+    costs ``miss``), and the failures among those ``old`` derives and ``new`` does not are too
+    many to be noise: a binomial tail below SIGNIFICANCE at the failure rate of ``new``'s examples
+    (noise turns successes into failures, so it takes failures away in proportion to what it keeps)."""
+
+    def errors(ids: np.ndarray) -> float:
+        fired = np.zeros(len(labels), dtype=bool)
+        fired[ids] = True
+        return miss * float(weights[(labels == 1) & ~fired].sum()) + float(weights[(labels == 0) & fired].sum())
+
+    if errors(new) >= errors(old):
+        return False
+    gone = np.setdiff1d(old, new)
+    failures = round(float(weights[gone][labels[gone] == 0].sum()))
+    derived = float(weights[new].sum())
+    rate = float(weights[new][labels[new] == 0].sum()) / derived if derived else 0.0
+    return failures > 0 and binomial_tail(failures, round(float(weights[gone].sum())), rate) < SIGNIFICANCE
+
+
 @dataclass(frozen=True)
 class Settings:
     seed: int = 0
@@ -255,6 +275,46 @@ class TaskLearner:
         held = self.held_cost([ch.clause for ch in chosen]) if self.held is not None else 0.0
         return (round(held, 9), round(train_cost, 9), len(chosen), sorted(simplicity(ch.clause) for ch in chosen))
 
+    def pick(self, programs: Sequence[list[Chosen]]) -> int:
+        """The index of the program to keep among ``programs`` (the rounds' programs, in order).
+
+        Those whose held-out errors are within noise of the fewest (the best derives fewer of the
+        held-out failures by no more than noise makes likely, :func:`beyond`, and misses no fewer
+        held-out positives) are equals; of them the one with the fewest weighted training errors,
+        the latest among equals (a later round was trained on more candidates). A held-out part of
+        a few dozen transitions tells programs apart by a noisy failure or two; the training
+        worlds, four times as many, then decide.
+        """
+        if self.held is None:
+            costs = [0.0] * len(programs)
+            group = list(range(len(programs)))
+        else:
+            costs = [self.held_cost([ch.clause for ch in p]) for p in programs]
+            labels, weights = self.held.labels(), self.held.weights()
+            fired = []
+            for p in programs:
+                f = np.zeros(len(labels), dtype=bool)
+                for ch in p:
+                    f[self._held_cover[str(ch.clause)]] = True
+                fired.append(f)
+            best = min(range(len(programs)), key=lambda i: (round(costs[i], 9), -i))
+            pos = labels == 1
+
+            def worse(i: int) -> bool:  # the best is better than i beyond noise on the held-out worlds
+                if float(weights[pos & ~fired[best]].sum()) < float(weights[pos & ~fired[i]].sum()) - 1e-9:
+                    return True
+                return beyond(labels, weights, np.flatnonzero(fired[i]), np.flatnonzero(fired[best]), self.settings.miss_cost)
+
+            group = [i for i in range(len(programs)) if i == best or not worse(i)]
+        labels, weights = self.examples.labels(), self.examples.weights()
+        miss = self.settings.miss_cost
+
+        def train(i: int) -> float:
+            f = self._fired(programs[i])
+            return miss * float(weights[(labels == 1) & ~f].sum()) + float(weights[(labels == 0) & f].sum())
+
+        return min(group, key=lambda i: (round(train(i), 9), -i))
+
     def held_cost(self, clauses: Sequence[Clause]) -> float:
         """Weighted errors of ``clauses`` on the held-out worlds (a miss costs ``miss_cost``)."""
         held = self.held
@@ -411,8 +471,7 @@ class TaskLearner:
     def learn(self, progress: Optional[Callable[[str], None]] = None) -> list[Chosen]:
         """First search and fit, then bounded rounds of refinement on what stays unexplained.
 
-        Of the programs the rounds read, the one with the fewest held-out errors is kept (the
-        latest among equals: it was trained on the most candidates).
+        Of the programs the rounds read, the one :meth:`pick` picks is kept.
         """
         first = len(self.tried)
         if len(self.task) > self.searched:  # new worlds since the last search from the roots
@@ -441,8 +500,7 @@ class TaskLearner:
         self.widen(progress)
         self.widen_negatives(progress)
         tried = self.tried[first:]
-        best = min(range(len(tried)), key=lambda i: (tried[i][0][0], -i))
-        _, program, self.pruned, self.reduced = tried[best]
+        _, program, self.pruned, self.reduced = tried[self.pick([t[1] for t in tried])]
         self.program = list(program)
         return self.program
 
@@ -535,25 +593,8 @@ class TaskLearner:
             self.stopped = f"negatives: {gone} fewer failures derived" + ("; none left" if not self.unexplained()[1] else "")
 
     def beyond_noise(self, old: np.ndarray, new: np.ndarray) -> bool:
-        """Whether deriving the examples ``new`` instead of ``old`` errs less, and the failures among
-        those ``old`` derives and ``new`` does not are too many to be noise: a binomial tail below
-        SIGNIFICANCE at the failure rate of ``new``'s examples (noise turns successes into
-        failures, so it takes failures away in proportion to what it keeps)."""
-        labels, weights = self.examples.labels(), self.examples.weights()
-        miss = self.settings.miss_cost
-
-        def errors(ids: np.ndarray) -> float:
-            fired = np.zeros(len(labels), dtype=bool)
-            fired[ids] = True
-            return miss * float(weights[(labels == 1) & ~fired].sum()) + float(weights[(labels == 0) & fired].sum())
-
-        if errors(new) >= errors(old):
-            return False
-        gone = np.setdiff1d(old, new)
-        failures = round(float(weights[gone][labels[gone] == 0].sum()))
-        derived = float(weights[new].sum())
-        rate = float(weights[new][labels[new] == 0].sum()) / derived if derived else 0.0
-        return failures > 0 and binomial_tail(failures, round(float(weights[gone].sum())), rate) < SIGNIFICANCE
+        """:func:`beyond` on the training examples."""
+        return beyond(self.examples.labels(), self.examples.weights(), old, new, self.settings.miss_cost)
 
     def _fired(self, program: Sequence[Chosen]) -> np.ndarray:
         fired = np.zeros(len(self.examples), dtype=bool)

@@ -92,3 +92,23 @@ def test_a_wrong_clause_that_derives_every_positive_is_searched_past():
     learner.widen_negatives()
     assert {str(learner.refiner.canonical(ch.clause)) for ch in learner.program} == reference
     assert learner.stopped.startswith("negatives:")
+
+
+def test_a_held_out_difference_within_noise_does_not_choose_the_program(monkeypatch):
+    """Robot navigation at 10 % noise, seed 1: of the rounds' programs, the one with the fewest
+    held-out errors (3, against 4) misses two training successes and writes two clauses for
+    yellow's one; a failure or two of 200 held-out transitions is noise, so the training errors
+    decide between them, and the rules are the reference's. Chosen by the held-out errors alone
+    they are not."""
+    sig = Signature.from_file(shipped("robot_nav", "signature.lp"))
+    log = syn.nav_log(1000, seed=1, noise=0.1)
+    reference = preconditions(load_rules(shipped("robot_nav", "reference.lp"), sig), sig)
+    settings = Settings(seed=1, holdout=0.2)
+    assert preconditions(induce(log, sig, settings).rules, sig) == reference
+
+    def fewest_held_out_errors(self, programs):
+        costs = [self.held_cost([ch.clause for ch in p]) for p in programs]
+        return min(range(len(programs)), key=lambda i: (round(costs[i], 9), -i))
+
+    monkeypatch.setattr(TaskLearner, "pick", fewest_held_out_errors)
+    assert preconditions(induce(log, sig, settings).rules, sig) != reference
