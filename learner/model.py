@@ -138,7 +138,7 @@ def loss(logits: torch.Tensor, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor
 def loss_and_grad(logits: torch.Tensor, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor, tau: float, entropy_weight: float, sparsity: float) -> tuple[torch.Tensor, torch.Tensor]:
     """(:func:`loss` per restart, the gradient of its sum with respect to ``logits``), derived by
     hand: the same values as autograd's (tests/learner/test_weights_and_extraction.py), in a few
-    large matrix products instead of a graph of small operations (about 3× faster a step).
+    large matrix products instead of a graph of small operations (about 2× faster a step).
 
     With ``q_s`` a slot's valuation and ``p = 1 − Π_s (1 − q_s)``, ``∂p/∂q_s = Π_{s'≠s} (1 − q_s')``;
     the slots of every restart are one (restarts · slots) × candidates matrix, so each direction is

@@ -283,29 +283,27 @@ class TaskLearner:
         held-out positives) are equals; of them the one with the fewest weighted training errors,
         the latest among equals (a later round was trained on more candidates). A held-out part of
         a few dozen transitions tells programs apart by a noisy failure or two; the training
-        worlds, four times as many, then decide.
+        worlds, four times as many, then decide. With nothing held out, the latest.
         """
         if self.held is None:
-            costs = [0.0] * len(programs)
-            group = list(range(len(programs)))
-        else:
-            costs = [self.held_cost([ch.clause for ch in p]) for p in programs]
-            labels, weights = self.held.labels(), self.held.weights()
-            fired = []
-            for p in programs:
-                f = np.zeros(len(labels), dtype=bool)
-                for ch in p:
-                    f[self._held_cover[str(ch.clause)]] = True
-                fired.append(f)
-            best = min(range(len(programs)), key=lambda i: (round(costs[i], 9), -i))
-            pos = labels == 1
+            return len(programs) - 1  # nothing held out (the agent's rule model): the latest
+        costs = [self.held_cost([ch.clause for ch in p]) for p in programs]
+        labels, weights = self.held.labels(), self.held.weights()
+        fired = []
+        for p in programs:
+            f = np.zeros(len(labels), dtype=bool)
+            for ch in p:
+                f[self._held_cover[str(ch.clause)]] = True
+            fired.append(f)
+        best = min(range(len(programs)), key=lambda i: (round(costs[i], 9), -i))
+        pos = labels == 1
 
-            def worse(i: int) -> bool:  # the best is better than i beyond noise on the held-out worlds
-                if float(weights[pos & ~fired[best]].sum()) < float(weights[pos & ~fired[i]].sum()) - 1e-9:
-                    return True
-                return beyond(labels, weights, np.flatnonzero(fired[i]), np.flatnonzero(fired[best]), self.settings.miss_cost)
+        def worse(i: int) -> bool:  # the best is better than i beyond noise on the held-out worlds
+            if float(weights[pos & ~fired[best]].sum()) < float(weights[pos & ~fired[i]].sum()) - 1e-9:
+                return True
+            return beyond(labels, weights, np.flatnonzero(fired[i]), np.flatnonzero(fired[best]), self.settings.miss_cost)
 
-            group = [i for i in range(len(programs)) if i == best or not worse(i)]
+        group = [i for i in range(len(programs)) if i == best or not worse(i)]
         labels, weights = self.examples.labels(), self.examples.weights()
         miss = self.settings.miss_cost
 
