@@ -145,7 +145,7 @@ def scan(text: str, path: str, *, allow_scripts: bool = False) -> None:
 
 
 @functools.lru_cache(maxsize=1 << 16)
-def _scan_atom_text(text: str) -> Optional[InputError]:
+def _scan_atom_text(text: str, depth: int) -> Optional[InputError]:  # depth: the limit scan applies, part of the key
     try:
         scan(text, "")
     except InputError as err:
@@ -157,7 +157,7 @@ def check_atom_text(text: str, where: Where | str) -> None:
     """:func:`scan` for one atom (a log atom, ``--subgoal``), cached: logs repeat their atoms."""
     if len(text) < 200 and _PLAIN.match(text) and not re.search(r"\d{10}", text):
         return
-    err = _scan_atom_text(text)
+    err = _scan_atom_text(text, limits.current().depth)
     if err is not None:
         w = where if isinstance(where, Where) else Where(where)
         raise InputError(w, f"in atom {text[:80]!r}: {err.message}" + (f" (column {err.where.column})" if err.where.column else ""))

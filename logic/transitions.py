@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 import logging
 import math
@@ -116,12 +117,29 @@ def transition_from_json(obj: object, signature: Signature, where: Where) -> Tra
 
 
 def read_atom(text: str, where: Where) -> Atom:
-    """A log atom: scanned as clingo text first (range, nesting, characters), then parsed."""
+    """A log atom: scanned as clingo text first (range, nesting, characters), then parsed.
+
+    Atoms that pass are cached by text (logs repeat the same atoms on every line); one that does
+    not is read again below, so that the error names ``where``."""
+    atom = _good_atom(text, limits.current().depth)
+    if atom is not None:
+        return atom
     check_atom_text(text, where)
     try:
         return parse_atom(text, where)
     except ValueError:  # a symbol no atom argument may be: #sup, #inf, -f(x)
         raise InputError(where, f"not an atom of a state: {text[:80]!r} (#sup, #inf and classical negation are not)") from None
+
+
+@functools.lru_cache(maxsize=1 << 18)
+def _good_atom(text: str, depth: int) -> Optional[Atom]:
+    """:func:`read_atom` of ``text``, or None where it would raise (``depth``: the nesting limit
+    the scan applies, part of the key)."""
+    try:
+        check_atom_text(text, "<log>")
+        return parse_atom(text, "<log>")
+    except (InputError, ValueError):
+        return None
 
 
 def iter_log(path: Union[str, Path], signature: Signature) -> Iterator[Transition]:

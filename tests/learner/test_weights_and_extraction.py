@@ -28,24 +28,26 @@ def test_compress_keeps_the_weight_of_every_row_and_label(rows):
         assert got == want
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=200, deadline=None)
 @given(st.integers(1, 40), st.integers(1, 9), st.integers(1, 4), st.integers(1, 3), st.sampled_from([1.0, 0.3, 0.05]), st.integers(0, 2**31 - 1))
 def test_the_hand_derived_gradient_is_autograds(n, c, slots, restarts, tau, seed):
     """fit's step (loss_and_grad) gives the loss and gradient that torch's autograd gives for the
-    same loss, also where a slot is one-hot on a clause (a valuation of 1) or every row is alike."""
+    same loss, also where a slot is one-hot on a clause (a valuation of 1) or every row is alike.
+    In float64: in float32 a valuation of 0.99999 leaves 1 − q with a relative rounding error near
+    1 %, which the two ways of summing the matrix product round differently."""
     g = torch.Generator().manual_seed(seed)
-    m = (torch.rand(n, c, generator=g) < 0.4).float()
+    m = (torch.rand(n, c, generator=g) < 0.4).double()
     m[0] = 1.0
-    y = (torch.rand(n, generator=g) < 0.5).float()
-    w = torch.rand(n, generator=g) * 3 + 0.1
-    logits = torch.randn(restarts, slots, c + 1, generator=g) * 3
+    y = (torch.rand(n, generator=g) < 0.5).double()
+    w = torch.rand(n, generator=g).double() * 3 + 0.1
+    logits = torch.randn(restarts, slots, c + 1, generator=g).double() * 3
     logits[0, 0, 0] = 60.0
     auto = logits.clone().requires_grad_()
     want = loss(auto, m, y, w, tau, 0.03, 0.002)
     want.sum().backward()
     got, grad = loss_and_grad(logits, m, y, w, tau, 0.03, 0.002)
-    assert torch.allclose(got, want.detach(), atol=1e-5)
-    assert torch.allclose(grad, auto.grad, atol=1e-5 + 1e-3 * float(auto.grad.abs().max()))
+    assert torch.allclose(got, want.detach(), atol=1e-9)
+    assert torch.allclose(grad, auto.grad, atol=1e-9 + 1e-6 * float(auto.grad.abs().max()))
 
 
 def test_weights_pick_the_two_clauses_that_explain_the_data():

@@ -85,3 +85,18 @@ def test_the_untrusted_input_page_lists_every_limit_with_its_default():
     page = (Path(__file__).resolve().parents[2] / "docs" / "untrusted-input.md").read_text(encoding="utf-8")
     table = dict(re.findall(r"^\| `(\w+)` \| (\d+) \|", page, re.M))
     assert table == {f.name: str(f.default) for f in fields(limits.Limits)}
+
+
+@pytest.mark.parametrize("text", ["f(f(f(f(f(a)))))", 'f(f(f(f(f("a b")))))'])
+def test_an_atom_read_under_a_loose_nesting_limit_is_refused_under_a_strict_one(text):
+    """read_atom caches the atoms it reads by text (logs repeat them): the cache must not let an
+    atom through a stricter ``depth`` limit set later in the same process."""
+    from hilp.logic.errors import Where
+    from hilp.logic.transitions import read_atom
+
+    assert str(read_atom(text, Where("log.jsonl", 1))) == text
+    with limits.configured(depth=3):
+        with pytest.raises(InputError) as err:
+            read_atom(text, Where("log.jsonl", 7))
+    assert "log.jsonl:7" in str(err.value) and "depth=3" in str(err.value)
+    assert str(read_atom(text, Where("log.jsonl", 9))) == text
