@@ -131,7 +131,7 @@ def read_atom(text: str, where: Where) -> Atom:
         raise InputError(where, f"not an atom of a state: {text[:80]!r} (#sup, #inf and classical negation are not)") from None
 
 
-@functools.lru_cache(maxsize=1 << 18)
+@functools.lru_cache(maxsize=1 << 16)  # as parse_atom's: a log's atoms are few (418 texts in 100k distinct worlds)
 def _good_atom(text: str, depth: int) -> Optional[Atom]:
     """:func:`read_atom` of ``text``, or None where it would raise (``depth``: the nesting limit
     the scan applies, part of the key)."""
