@@ -53,18 +53,24 @@ def binomial_tail(k: int, n: int, p: float) -> float:
     return min(1.0, math.exp(top) * sum(math.exp(v - top) for v in logs))
 
 
+def errors(labels: np.ndarray, weights: np.ndarray, fired: np.ndarray, miss: float) -> float:
+    """Weighted errors of deriving the examples ``fired`` (a boolean mask): a missed positive costs
+    ``miss``, a derived negative 1."""
+    return miss * float(weights[(labels == 1) & ~fired].sum()) + float(weights[(labels == 0) & fired].sum())
+
+
 def beyond(labels: np.ndarray, weights: np.ndarray, old: np.ndarray, new: np.ndarray, miss: float) -> bool:
     """Whether deriving the examples ``new`` (ids) instead of ``old`` errs less (a missed positive
     costs ``miss``), and the failures among those ``old`` derives and ``new`` does not are too
     many to be noise: a binomial tail below SIGNIFICANCE at the failure rate of ``new``'s examples
     (noise turns successes into failures, so it takes failures away in proportion to what it keeps)."""
 
-    def errors(ids: np.ndarray) -> float:
+    def mask(ids: np.ndarray) -> np.ndarray:
         fired = np.zeros(len(labels), dtype=bool)
         fired[ids] = True
-        return miss * float(weights[(labels == 1) & ~fired].sum()) + float(weights[(labels == 0) & fired].sum())
+        return fired
 
-    if errors(new) >= errors(old):
+    if errors(labels, weights, mask(new), miss) >= errors(labels, weights, mask(old), miss):
         return False
     gone = np.setdiff1d(old, new)
     failures = round(float(weights[gone][labels[gone] == 0].sum()))
@@ -287,45 +293,44 @@ class TaskLearner:
         """
         if self.held is None:
             return len(programs) - 1  # nothing held out (the agent's rule model): the latest
-        costs = [self.held_cost([ch.clause for ch in p]) for p in programs]
+        miss = self.settings.miss_cost
+        self._ground_held([ch.clause for p in programs for ch in p])  # first: grounding may meet new negatives
+        fired = [self._held_fired([ch.clause for ch in p]) for p in programs]
         labels, weights = self.held.labels(), self.held.weights()
-        fired = []
-        for p in programs:
-            f = np.zeros(len(labels), dtype=bool)
-            for ch in p:
-                f[self._held_cover[str(ch.clause)]] = True
-            fired.append(f)
+        costs = [errors(labels, weights, f, miss) for f in fired]
         best = min(range(len(programs)), key=lambda i: (round(costs[i], 9), -i))
         pos = labels == 1
 
         def worse(i: int) -> bool:  # the best is better than i beyond noise on the held-out worlds
             if float(weights[pos & ~fired[best]].sum()) < float(weights[pos & ~fired[i]].sum()) - 1e-9:
                 return True
-            return beyond(labels, weights, np.flatnonzero(fired[i]), np.flatnonzero(fired[best]), self.settings.miss_cost)
+            return beyond(labels, weights, np.flatnonzero(fired[i]), np.flatnonzero(fired[best]), miss)
 
         group = [i for i in range(len(programs)) if i == best or not worse(i)]
         labels, weights = self.examples.labels(), self.examples.weights()
-        miss = self.settings.miss_cost
-
-        def train(i: int) -> float:
-            f = self._fired(programs[i])
-            return miss * float(weights[(labels == 1) & ~f].sum()) + float(weights[(labels == 0) & f].sum())
-
-        return min(group, key=lambda i: (round(train(i), 9), -i))
+        return min(group, key=lambda i: (round(errors(labels, weights, self._fired(programs[i]), miss), 9), -i))
 
     def held_cost(self, clauses: Sequence[Clause]) -> float:
         """Weighted errors of ``clauses`` on the held-out worlds (a miss costs ``miss_cost``)."""
+        fired = self._held_fired(clauses)
+        return errors(self.held.labels(), self.held.weights(), fired, self.settings.miss_cost)
+
+    def _ground_held(self, clauses: Sequence[Clause]) -> None:
+        """The held-out coverage of those of ``clauses`` not yet grounded there."""
         held = self.held
         assert held is not None
         fresh = [c for c in clauses if str(c) not in self._held_cover]
         for c, ids in zip(fresh, cover(held, fresh, range(len(held.task)), self.settings.workers)):
             self._held_cover[str(c)] = ids
-        labels, weights = held.labels(), held.weights()
-        fired = np.zeros(len(labels), dtype=bool)
+
+    def _held_fired(self, clauses: Sequence[Clause]) -> np.ndarray:
+        """The held-out examples ``clauses`` derive (a boolean mask over those met so far),
+        grounding those not yet."""
+        self._ground_held(clauses)
+        fired = np.zeros(len(self.held), dtype=bool)
         for c in clauses:
             fired[self._held_cover[str(c)]] = True
-        missed = float(weights[(labels == 1) & ~fired].sum())
-        return self.settings.miss_cost * missed + float(weights[(labels == 0) & fired].sum())
+        return fired
 
     def reduce(self, ch: Chosen) -> tuple[Chosen, int]:
         """The clause with every body item dropped that changes nothing it derives on the data.
