@@ -79,6 +79,30 @@ def beyond(labels: np.ndarray, weights: np.ndarray, old: np.ndarray, new: np.nda
     return failures > 0 and binomial_tail(failures, round(float(weights[gone].sum())), rate) < SIGNIFICANCE
 
 
+def pick(held: tuple, train: tuple, miss: float) -> int:
+    """The index of the program to keep of several (:meth:`TaskLearner.pick`), from ``held`` and
+    ``train``: each (labels, weights, a boolean mask per program of the examples it derives).
+
+    The programs whose held-out errors are within noise of the fewest (the best derives fewer of
+    the held-out failures by no more than noise makes likely, :func:`beyond`, and misses no fewer
+    held-out positives) are equals; of them the one with the fewest weighted training errors, the
+    latest among equals.
+    """
+    labels, weights, fired = held
+    costs = [errors(labels, weights, f, miss) for f in fired]
+    best = min(range(len(fired)), key=lambda i: (round(costs[i], 9), -i))
+    pos = labels == 1
+
+    def worse(i: int) -> bool:  # the best is better than i beyond noise on the held-out worlds
+        if float(weights[pos & ~fired[best]].sum()) < float(weights[pos & ~fired[i]].sum()) - 1e-9:
+            return True
+        return beyond(labels, weights, np.flatnonzero(fired[i]), np.flatnonzero(fired[best]), miss)
+
+    group = [i for i in range(len(fired)) if i == best or not worse(i)]
+    labels, weights, fired = train
+    return min(group, key=lambda i: (round(errors(labels, weights, fired[i], miss), 9), -i))
+
+
 @dataclass(frozen=True)
 class Settings:
     seed: int = 0
@@ -293,22 +317,11 @@ class TaskLearner:
         """
         if self.held is None:
             return len(programs) - 1  # nothing held out (the agent's rule model): the latest
-        miss = self.settings.miss_cost
         self._ground_held([ch.clause for p in programs for ch in p])  # first: grounding may meet new negatives
-        fired = [self._held_fired([ch.clause for ch in p]) for p in programs]
-        labels, weights = self.held.labels(), self.held.weights()
-        costs = [errors(labels, weights, f, miss) for f in fired]
-        best = min(range(len(programs)), key=lambda i: (round(costs[i], 9), -i))
-        pos = labels == 1
-
-        def worse(i: int) -> bool:  # the best is better than i beyond noise on the held-out worlds
-            if float(weights[pos & ~fired[best]].sum()) < float(weights[pos & ~fired[i]].sum()) - 1e-9:
-                return True
-            return beyond(labels, weights, np.flatnonzero(fired[i]), np.flatnonzero(fired[best]), miss)
-
-        group = [i for i in range(len(programs)) if i == best or not worse(i)]
-        labels, weights = self.examples.labels(), self.examples.weights()
-        return min(group, key=lambda i: (round(errors(labels, weights, self._fired(programs[i]), miss), 9), -i))
+        held = [self._held_fired([ch.clause for ch in p]) for p in programs]
+        train = [self._fired(p) for p in programs]
+        h, t = self.held, self.examples
+        return pick((h.labels(), h.weights(), held), (t.labels(), t.weights(), train), self.settings.miss_cost)
 
     def held_cost(self, clauses: Sequence[Clause]) -> float:
         """Weighted errors of ``clauses`` on the held-out worlds (a miss costs ``miss_cost``)."""

@@ -7,9 +7,11 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
+
 from hilp.learner.examples import build_tasks
 from hilp.learner.induce import Settings, induce, split
-from hilp.learner.target import TaskLearner
+from hilp.learner.target import TaskLearner, errors, pick
 from hilp.logic.check import score
 from hilp.logic.refinement import PRECONDITION, Refiner
 from hilp.logic.resources import shipped
@@ -94,21 +96,44 @@ def test_a_wrong_clause_that_derives_every_positive_is_searched_past():
     assert learner.stopped.startswith("negatives:")
 
 
-def test_a_held_out_difference_within_noise_does_not_choose_the_program(monkeypatch):
-    """Robot navigation at 10 % noise, seed 1: of the rounds' programs, the one with the fewest
-    held-out errors (3, against 4) misses two training successes and writes two clauses for
-    yellow's one; a failure or two of 200 held-out transitions is noise, so the training errors
-    decide between them, and the rules are the reference's. Chosen by the held-out errors alone
-    they are not."""
-    sig = Signature.from_file(shipped("robot_nav", "signature.lp"))
-    log = syn.nav_log(1000, seed=1, noise=0.1)
-    reference = preconditions(load_rules(shipped("robot_nav", "reference.lp"), sig), sig)
-    settings = Settings(seed=1, holdout=0.2)
-    assert preconditions(induce(log, sig, settings).rules, sig) == reference
+def _masks(n: int, *sets) -> list:
+    out = []
+    for ids in sets:
+        m = np.zeros(n, dtype=bool)
+        m[list(ids)] = True
+        out.append(m)
+    return out
 
-    def fewest_held_out_errors(self, programs):
-        costs = [self.held_cost([ch.clause for ch in p]) for p in programs]
-        return min(range(len(programs)), key=lambda i: (round(costs[i], 9), -i))
 
-    monkeypatch.setattr(TaskLearner, "pick", fewest_held_out_errors)
-    assert preconditions(induce(log, sig, settings).rules, sig) != reference
+def test_a_held_out_difference_within_noise_does_not_choose_the_program():
+    """Of two programs, the one with fewer held-out errors derives 3 of 200 held-out failures
+    against the other's 4 and makes more training errors: one failure is noise, so the training
+    errors choose. (Robot navigation at 10 % noise, seed 1, met this at 30893cc: a program missing
+    two training successes, with two clauses for yellow's one, was chosen by 3 held-out failures
+    against 4.)"""
+    held_labels = np.array([1] * 100 + [0] * 100)
+    held = (held_labels, np.ones(200), _masks(200, range(104), list(range(100)) + [100, 101, 102]))
+    train_labels = np.array([1] * 400 + [0] * 400)
+    train = (train_labels, np.ones(800), _masks(800, list(range(400)) + list(range(400, 410)), list(range(398)) + list(range(400, 406))))
+    assert errors(*held[:2], held[2][1], 3.0) < errors(*held[:2], held[2][0], 3.0)  # fewer held-out errors ...
+    assert errors(*train[:2], train[2][1], 3.0) > errors(*train[:2], train[2][0], 3.0)  # ... more training ones
+    assert pick(held, train, 3.0) == 0
+
+
+def test_a_held_out_difference_beyond_noise_chooses_the_program():
+    """The same two programs but the second derives 4 of the held-out failures against the first's
+    34 (far more than its failure rate makes noise): it is chosen despite its training errors; a
+    program that misses fewer held-out successes is chosen over one that misses more; among equals
+    the latest."""
+    held_labels = np.array([1] * 100 + [0] * 100)
+    train_labels = np.array([1] * 400 + [0] * 400)
+    train = (train_labels, np.ones(800), _masks(800, list(range(400)) + list(range(400, 410)), list(range(398)) + list(range(400, 406))))
+    held = (held_labels, np.ones(200), _masks(200, range(134), range(104)))
+    assert pick(held, train, 3.0) == 1
+    # the first misses a held-out success and derives no failure, the second derives three: the
+    # same held-out errors (a miss costs 3), but a logged success is certain and missing it is no noise
+    misses = (held_labels, np.ones(200), _masks(200, range(1, 100), range(103)))
+    assert errors(*misses[:2], misses[2][0], 3.0) == errors(*misses[:2], misses[2][1], 3.0)
+    assert pick(misses, train, 3.0) == 1  # though the first makes fewer training errors
+    same = (train_labels, np.ones(800), [train[2][0], train[2][0].copy()])
+    assert pick((held_labels, np.ones(200), _masks(200, range(104), range(104))), same, 3.0) == 1  # equals: the latest
