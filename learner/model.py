@@ -24,6 +24,7 @@ Each step's gradient is derived by hand (:func:`loss_and_grad`, the same values 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -119,9 +120,9 @@ class Adam:
         self.t += 1
         self.m.mul_(b1).add_(g, alpha=1 - b1)
         self.v.mul_(b2).addcmul_(g, g, value=1 - b2)
-        m_hat = self.m / (1 - b1**self.t)
-        v_hat = self.v / (1 - b2**self.t)
-        self.param.sub_(self.lr * m_hat / (v_hat.sqrt() + self.eps))
+        # lr · m̂ / (√v̂ + eps) with m̂, v̂ the bias-corrected moments, in torch.optim.Adam's order of operations
+        denom = (self.v.sqrt() / math.sqrt(1 - b2**self.t)).add_(self.eps)
+        self.param.addcdiv_(self.m, denom, value=-self.lr / (1 - b1**self.t))
 
 
 def loss(logits: torch.Tensor, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor, tau: float, entropy_weight: float, sparsity: float) -> torch.Tensor:
@@ -135,39 +136,58 @@ def loss(logits: torch.Tensor, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor
 
 
 @torch.no_grad()
-def loss_and_grad(logits: torch.Tensor, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor, tau: float, entropy_weight: float, sparsity: float) -> tuple[torch.Tensor, torch.Tensor]:
+def loss_and_grad(logits: torch.Tensor, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor, tau: float, entropy_weight: float, sparsity: float, *, value: bool = True) -> tuple[torch.Tensor | None, torch.Tensor]:
     """(:func:`loss` per restart, the gradient of its sum with respect to ``logits``), derived by
     hand: the same values as autograd's (tests/learner/test_weights_and_extraction.py), in a few
     large matrix products instead of a graph of small operations (about 2× faster a step).
+    ``value`` off: (None, the gradient), what :func:`fit` needs (the loss costs a quarter of the
+    operations of a step).
 
     With ``q_s`` a slot's valuation and ``p = 1 − Π_s (1 − q_s)``, ``∂p/∂q_s = Π_{s'≠s} (1 − q_s')``;
     the slots of every restart are one (restarts · slots) × candidates matrix, so each direction is
     one matrix product.
     """
-    r, s, c1 = logits.shape
-    omega = torch.softmax(logits / tau, dim=-1)
-    slots = omega[..., :-1].reshape(r * s, c1 - 1)  # ⊥ (last) derives nothing
-    q = (m @ slots.T).view(-1, r, s)  # (examples, restarts, slots)
-    rest = 1.0 - q
-    none = torch.prod(rest, dim=-1)  # 1 − p: (examples, restarts)
-    p = 1.0 - none
-    pc = p.clamp(1e-6, 1 - 1e-6)
-    yy, ww = y[:, None], w[:, None] / w.sum()
-    total = -(ww * (yy * torch.log(pc) + (1 - yy) * torch.log(1 - pc))).sum(dim=0)
-    dp = -ww * (yy / pc - (1 - yy) / (1 - pc)) * ((p >= 1e-6) & (p <= 1 - 1e-6))
-    # ∂p/∂q_s = Π_{s'≠s} (1 − q_s') = (1 − p) / (1 − q_s) wherever dp is not 0: there 1 − p ≥ 1e-6,
-    # so every 1 − q_s ≥ 1e-6 too (a q_s of 1 makes p 1, outside the clamp, where dp is 0)
-    dq = (dp[..., None] * none[..., None] / rest.clamp_min(1e-30)).reshape(-1, r * s)  # (examples, restarts · slots)
-    domega = torch.zeros_like(omega)
-    domega[..., :-1] = (dq.T @ m).view(r, s, c1 - 1)
-    log_omega = torch.log(omega.clamp_min(1e-12))
-    norm = max(float(np.log(c1)), 1e-9)
-    total += entropy_weight * (-(omega * log_omega).sum(dim=-1)).mean(dim=-1) / norm
-    domega -= (entropy_weight / (s * norm)) * (log_omega + (omega > 1e-12))
-    total += sparsity * (1 - omega[..., -1]).sum(dim=-1)
-    domega[..., -1] -= sparsity
-    grad = omega * (domega - (domega * omega).sum(dim=-1, keepdim=True)) / tau  # through the softmax
-    return total, grad
+    return _Step(m, y, w).run(logits, tau, entropy_weight, sparsity, value)
+
+
+class _Step:
+    """:func:`loss_and_grad` with what depends on the examples only (labels, costs) computed once,
+    for the steps of one (mini)batch."""
+
+    def __init__(self, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor):
+        self.m, self.y = m, y[:, None]
+        ww = (w / w.sum())[:, None]
+        self.ww = ww
+        self.pos, self.neg = -ww * self.y, ww * (1 - self.y)  # ∂BCE/∂p = pos / p + neg / (1 − p)
+
+    def run(self, logits: torch.Tensor, tau: float, entropy_weight: float, sparsity: float, value: bool = True) -> tuple[torch.Tensor | None, torch.Tensor]:
+        m = self.m
+        r, s, c1 = logits.shape
+        omega = torch.softmax(logits / tau, dim=-1)
+        slots = omega[..., :-1].reshape(r * s, c1 - 1)  # ⊥ (last) derives nothing
+        q = (m @ slots.T).view(-1, r, s)  # (examples, restarts, slots)
+        rest = 1.0 - q
+        none = torch.prod(rest, dim=-1)  # 1 − p: (examples, restarts)
+        p = 1.0 - none
+        pc = p.clamp(1e-6, 1 - 1e-6)
+        dp = (self.pos / pc + self.neg / (1 - pc)) * ((p >= 1e-6) & (p <= 1 - 1e-6))
+        # ∂p/∂q_s = Π_{s'≠s} (1 − q_s') = (1 − p) / (1 − q_s) wherever dp is not 0: there 1 − p ≥ 1e-6,
+        # so every 1 − q_s ≥ 1e-6 too (a q_s of 1 makes p 1, outside the clamp, where dp is 0)
+        dq = ((dp * none)[..., None] / rest.clamp_min(1e-30)).reshape(-1, r * s)  # (examples, restarts · slots)
+        domega = torch.zeros_like(omega)
+        domega[..., :-1] = (dq.T @ m).view(r, s, c1 - 1)
+        log_omega = torch.log(omega.clamp_min(1e-12))
+        norm = max(float(np.log(c1)), 1e-9)
+        domega -= (entropy_weight / (s * norm)) * (log_omega + (omega > 1e-12))
+        domega[..., -1] -= sparsity
+        grad = omega * (domega - (domega * omega).sum(dim=-1, keepdim=True)) / tau  # through the softmax
+        if not value:
+            return None, grad
+        yy, ww = self.y, self.ww
+        total = -(ww * (yy * torch.log(pc) + (1 - yy) * torch.log(1 - pc))).sum(dim=0)
+        total += entropy_weight * (-(omega * log_omega).sum(dim=-1)).mean(dim=-1) / norm
+        total += sparsity * (1 - omega[..., -1]).sum(dim=-1)
+        return total, grad
 
 
 def fit(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, slots: int, seed: int, settings: TrainSettings = TrainSettings()) -> list[Fit]:
@@ -192,13 +212,15 @@ def fit(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, slots: int,
     logits = torch.stack(init) * settings.init_scale  # (restarts, slots, c + 1)
     opt = Adam(logits, settings.lr)
     tau, epoch, last, same = settings.temperature, 0, None, 0
+    batches = [_Step(m, y, w)]  # the whole batch; minibatches are drawn each step above ``settings.batch`` rows
     for epoch in range(1, settings.steps + 1):
         tau = settings.temperature * decay**epoch
         ramp = epoch / settings.steps
-        order = torch.randperm(n, generator=gen) if n > settings.batch else None
-        for start in range(0, n, settings.batch):
-            rows = order[start : start + settings.batch] if order is not None else slice(None)
-            _, grad = loss_and_grad(logits, m[rows], y[rows], w[rows], tau, settings.entropy * ramp, settings.sparsity)
+        if n > settings.batch:
+            order = torch.randperm(n, generator=gen)
+            batches = [_Step(m[rows], y[rows], w[rows]) for rows in (order[i : i + settings.batch] for i in range(0, n, settings.batch))]
+        for batch in batches:
+            _, grad = batch.run(logits, tau, settings.entropy * ramp, settings.sparsity, value=False)
             opt.step(grad)
         with torch.no_grad():
             top = torch.softmax(logits / tau, dim=-1).max(dim=-1)

@@ -48,6 +48,7 @@ def test_the_hand_derived_gradient_is_autograds(n, c, slots, restarts, tau, seed
     got, grad = loss_and_grad(logits, m, y, w, tau, 0.03, 0.002)
     assert torch.allclose(got, want.detach(), atol=1e-9)
     assert torch.allclose(grad, auto.grad, atol=1e-9 + 1e-6 * float(auto.grad.abs().max()))
+    assert torch.equal(loss_and_grad(logits, m, y, w, tau, 0.03, 0.002, value=False)[1], grad)  # fit's step
 
 
 def test_weights_pick_the_two_clauses_that_explain_the_data():
