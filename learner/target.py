@@ -79,29 +79,36 @@ def beyond(labels: np.ndarray, weights: np.ndarray, old: np.ndarray, new: np.nda
     return failures > 0 and binomial_tail(failures, round(float(weights[gone].sum())), rate) < SIGNIFICANCE
 
 
-def pick(held: tuple, train: tuple, miss: float) -> int:
+def pick(held: tuple, train: tuple, miss: float, sizes: Sequence[int]) -> int:
     """The index of the program to keep of several (:meth:`TaskLearner.pick`), from ``held`` and
-    ``train``: each (labels, weights, a boolean mask per program of the examples it derives).
+    ``train``: each (labels, weights, a boolean mask per program of the examples it derives), and
+    ``sizes``, the programs' clause counts.
 
-    The programs whose held-out errors are within noise of the fewest (the best derives fewer of
-    the held-out failures by no more than noise makes likely, :func:`beyond`, and misses no fewer
-    held-out positives) are equals; of them the one with the fewest weighted training errors, the
-    latest among equals.
+    On the held-out worlds, then on the training worlds among those left, the programs within
+    noise of the one with the fewest errors there stay: those that miss no more of its positives
+    and derive more failures by no more than noise makes likely (:func:`beyond`). Of those left,
+    the one that misses the fewest training positives (a logged success is certain), then has
+    the fewest clauses (a failure or two that a clause more would exclude is noise), then the
+    fewest training errors; the latest among equals.
     """
-    labels, weights, fired = held
-    costs = [errors(labels, weights, f, miss) for f in fired]
-    best = min(range(len(fired)), key=lambda i: (round(costs[i], 9), -i))
-    pos = labels == 1
 
-    def worse(i: int) -> bool:  # the best is better than i beyond noise on the held-out worlds
-        if float(weights[pos & ~fired[best]].sum()) < float(weights[pos & ~fired[i]].sum()) - 1e-9:
-            return True
-        return beyond(labels, weights, np.flatnonzero(fired[i]), np.flatnonzero(fired[best]), miss)
+    def equals(data: tuple, among: list[int]) -> list[int]:
+        labels, weights, fired = data
+        costs = [errors(labels, weights, fired[i], miss) for i in among]
+        best = among[min(range(len(among)), key=lambda k: (round(costs[k], 9), -k))]
+        pos = labels == 1
 
-    group = [i for i in range(len(fired)) if i == best or not worse(i)]
+        def worse(i: int) -> bool:  # the best is better than i beyond noise
+            if float(weights[pos & ~fired[best]].sum()) < float(weights[pos & ~fired[i]].sum()) - 1e-9:
+                return True
+            return beyond(labels, weights, np.flatnonzero(fired[i]), np.flatnonzero(fired[best]), miss)
+
+        return [i for i in among if i == best or not worse(i)]
+
+    group = equals(train, equals(held, list(range(len(sizes)))))
     labels, weights, fired = train
-    return min(group, key=lambda i: (round(errors(labels, weights, fired[i], miss), 9), -i))
-
+    missed = [float(weights[(labels == 1) & ~fired[i]].sum()) for i in range(len(sizes))]
+    return min(group, key=lambda i: (round(missed[i], 9), sizes[i], round(errors(labels, weights, fired[i], miss), 9), -i))
 
 @dataclass(frozen=True)
 class Settings:
@@ -306,14 +313,12 @@ class TaskLearner:
         return (round(held, 9), round(train_cost, 9), len(chosen), sorted(simplicity(ch.clause) for ch in chosen))
 
     def pick(self, programs: Sequence[list[Chosen]]) -> int:
-        """The index of the program to keep among ``programs`` (the rounds' programs, in order).
-
-        Those whose held-out errors are within noise of the fewest (the best derives fewer of the
-        held-out failures by no more than noise makes likely, :func:`beyond`, and misses no fewer
-        held-out positives) are equals; of them the one with the fewest weighted training errors,
-        the latest among equals (a later round was trained on more candidates). A held-out part of
-        a few dozen transitions tells programs apart by a noisy failure or two; the training
-        worlds, four times as many, then decide. With nothing held out, the latest.
+        """The index of the program to keep among ``programs`` (the rounds' programs, in order):
+        :func:`pick` on their held-out and training examples. A held-out part of a few dozen
+        transitions tells programs apart by a noisy failure or two, the training worlds (four
+        times as many) by a few more: differences within noise on both are settled by the
+        positives missed, then the clauses. With nothing held out, the latest (a later round was
+        trained on more candidates).
         """
         if self.held is None:
             return len(programs) - 1  # nothing held out (the agent's rule model): the latest
@@ -321,7 +326,7 @@ class TaskLearner:
         held = [self._held_fired([ch.clause for ch in p]) for p in programs]
         train = [self._fired(p) for p in programs]
         h, t = self.held, self.examples
-        return pick((h.labels(), h.weights(), held), (t.labels(), t.weights(), train), self.settings.miss_cost)
+        return pick((h.labels(), h.weights(), held), (t.labels(), t.weights(), train), self.settings.miss_cost, [len(p) for p in programs])
 
     def held_cost(self, clauses: Sequence[Clause]) -> float:
         """Weighted errors of ``clauses`` on the held-out worlds (a miss costs ``miss_cost``)."""

@@ -117,7 +117,7 @@ def test_a_held_out_difference_within_noise_does_not_choose_the_program():
     train = (train_labels, np.ones(800), _masks(800, list(range(400)) + list(range(400, 410)), list(range(398)) + list(range(400, 406))))
     assert errors(*held[:2], held[2][1], 3.0) < errors(*held[:2], held[2][0], 3.0)  # fewer held-out errors ...
     assert errors(*train[:2], train[2][1], 3.0) > errors(*train[:2], train[2][0], 3.0)  # ... more training ones
-    assert pick(held, train, 3.0) == 0
+    assert pick(held, train, 3.0, [1, 1]) == 0
 
 
 def test_a_held_out_difference_beyond_noise_chooses_the_program():
@@ -129,11 +129,28 @@ def test_a_held_out_difference_beyond_noise_chooses_the_program():
     train_labels = np.array([1] * 400 + [0] * 400)
     train = (train_labels, np.ones(800), _masks(800, list(range(400)) + list(range(400, 410)), list(range(398)) + list(range(400, 406))))
     held = (held_labels, np.ones(200), _masks(200, range(134), range(104)))
-    assert pick(held, train, 3.0) == 1
+    assert pick(held, train, 3.0, [1, 1]) == 1
     # the first misses a held-out success and derives no failure, the second derives three: the
     # same held-out errors (a miss costs 3), but a logged success is certain and missing it is no noise
     misses = (held_labels, np.ones(200), _masks(200, range(1, 100), range(103)))
     assert errors(*misses[:2], misses[2][0], 3.0) == errors(*misses[:2], misses[2][1], 3.0)
-    assert pick(misses, train, 3.0) == 1  # though the first makes fewer training errors
+    assert pick(misses, train, 3.0, [1, 1]) == 1  # though the first makes fewer training errors
     same = (train_labels, np.ones(800), [train[2][0], train[2][0].copy()])
-    assert pick((held_labels, np.ones(200), _masks(200, range(104), range(104))), same, 3.0) == 1  # equals: the latest
+    assert pick((held_labels, np.ones(200), _masks(200, range(104), range(104))), same, 3.0, [1, 1]) == 1  # equals: the latest
+
+
+def test_a_training_difference_within_noise_is_not_worth_more_clauses():
+    """Two programs alike on the held-out worlds; on the training worlds one clause derives every
+    success and 47 failures, five clauses every success and 46 (the two-held-items log at 30 %
+    noise, seed 1, met this: four special cases that exclude one noisy failure). One failure is
+    noise: the one clause is chosen. A program with fewer clauses that misses a logged success
+    (certain: noise only turns successes into failures) is not."""
+    held_labels = np.array([1] * 50 + [0] * 50)
+    held = (held_labels, np.ones(100), _masks(100, range(59), range(59), range(59)))
+    train_labels = np.array([1] * 200 + [0] * 200)
+    train = (train_labels, np.ones(400), _masks(400, range(247), range(246), list(range(1, 200)) + list(range(200, 244))))
+    assert pick(held, train, 3.0, [1, 5, 1]) == 0
+    assert pick(held, train, 3.0, [6, 5, 1]) == 1  # more clauses still: the five are chosen
+    # beyond noise on the training worlds: 10 failures against 40 at a failure rate of a fifth
+    many = (train_labels, np.ones(400), _masks(400, range(240), range(210), range(1, 210)))
+    assert pick(held, many, 3.0, [1, 5, 1]) == 1
