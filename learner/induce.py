@@ -9,8 +9,10 @@ training and held-out parts (:mod:`hilp.logic.check`); the reports are part of t
 
 from __future__ import annotations
 
+import gc
 import logging
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Optional, Sequence
 
@@ -115,6 +117,25 @@ def rule_file(results: Sequence[TaskResult]) -> RuleFile:
     return RuleFile(tuple(pre), tuple(eff))
 
 
+# Objects the learner allocates between two runs of Python's cycle collector (gc's first
+# threshold, 700 by default). Learning allocates millions of small containers (example keys,
+# atoms, clauses) and frees nearly all by reference counting; at the default every
+# collection of the older generations walks the long-lived ones again (about a tenth of a
+# 100,000-transition run). benchmarks/distinct_worlds.py.
+COLLECT_EVERY = 50_000
+
+
+@contextmanager
+def fewer_collections(every: int = COLLECT_EVERY):
+    """Run the cycle collector at most every ``every`` allocations inside; as before after."""
+    old = gc.get_threshold()
+    gc.set_threshold(max(every, old[0]), *old[1:])
+    try:
+        yield
+    finally:
+        gc.set_threshold(*old)
+
+
 def induce(transitions: Sequence[Transition], signature: Signature, settings: Settings = Settings(), progress=None, variants: Sequence[str] = ()) -> Result:
     """Learn a rule file from ``transitions``; the same input and settings give the same result.
 
@@ -122,6 +143,11 @@ def induce(transitions: Sequence[Transition], signature: Signature, settings: Se
     programs the learner reads are chosen by their errors on it, and the rules are scored on both
     parts. ``variants``: ablations read from the same final candidates (``Result.variants``).
     """
+    with fewer_collections():
+        return _induce(transitions, signature, settings, progress, variants)
+
+
+def _induce(transitions: Sequence[Transition], signature: Signature, settings: Settings, progress, variants: Sequence[str]) -> Result:
     start = time.perf_counter()
     train, held = split(transitions, settings.holdout, settings.seed)
     tasks = build_tasks(train, signature)

@@ -43,6 +43,8 @@ def run(args) -> int:
 
     from tqdm import tqdm
 
+    import gc
+
     from hilp.commands._common import resolve_signature
     from hilp.learner.induce import Settings, induce
     from hilp.logic.fileio import check_output
@@ -54,7 +56,14 @@ def run(args) -> int:
     check_output(args.output, [args.log, str(signature)])
     start = time.perf_counter()
     sig = Signature.from_file(signature)
-    transitions = read_log(args.log, sig)
+    # The log's objects (millions on a long log) live until the command ends and hold no cycles:
+    # the cycle collector is kept from walking them while they are read and ever after (freeze).
+    gc.disable()
+    try:
+        transitions = read_log(args.log, sig)
+    finally:
+        gc.enable()
+    gc.freeze()
     import os
 
     workers = args.workers or os.cpu_count() or 1
