@@ -110,6 +110,7 @@ def pick(held: tuple, train: tuple, miss: float, sizes: Sequence[int]) -> int:
     missed = [float(weights[(labels == 1) & ~fired[i]].sum()) for i in range(len(sizes))]
     return min(group, key=lambda i: (round(missed[i], 9), sizes[i], round(errors(labels, weights, fired[i], miss), 9), -i))
 
+
 @dataclass(frozen=True)
 class Settings:
     seed: int = 0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import sys
 import time
 
@@ -42,8 +43,6 @@ def run(args) -> int:
     from dataclasses import replace
 
     from tqdm import tqdm
-
-    import gc
 
     from hilp.commands._common import resolve_signature
     from hilp.learner.induce import Settings, induce

@@ -140,3 +140,27 @@ def test_coverage_grounded_by_two_workers_is_the_serial_coverage(room):
     finally:
         coverage.CHUNK = old
     assert [a.tolist() for a in one] == [b.tolist() for b in two] and serial.label == parallel.label
+
+
+def test_induce_runs_the_cycle_collector_less_often_and_restores_it(monkeypatch):
+    """Inside ``induce`` the collector's first threshold is at least COLLECT_EVERY; after it, and
+    after an error inside, the caller's thresholds are back."""
+    import gc
+    import importlib
+
+    module = importlib.import_module("hilp.learner.induce")  # hilp.learner.induce is also the function
+
+    before = gc.get_threshold()
+    seen = []
+    monkeypatch.setattr(module, "_induce", lambda *args: seen.append(gc.get_threshold()))
+    module.induce([], None)
+    assert seen[0][0] >= module.COLLECT_EVERY and seen[0][1:] == before[1:]
+    assert gc.get_threshold() == before
+
+    def fails(*args):
+        raise KeyError("inside")
+
+    monkeypatch.setattr(module, "_induce", fails)
+    with pytest.raises(KeyError):
+        module.induce([], None)
+    assert gc.get_threshold() == before
