@@ -88,6 +88,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         if own_process and args.command in GROUNDING:
             _bound_time(args.command, limits.current().seconds)  # its thread first: it needs memory to start
             _bound_memory(limits.current().memory_mb)
+        args.own_process = own_process  # process-wide choices (the collector) are a command's only then
         code = int(args._run(args) or 0)
         sys.stdout.flush()  # here, not at exit, so that a closed pipe is caught below
         return code

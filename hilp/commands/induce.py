@@ -56,13 +56,17 @@ def run(args) -> int:
     start = time.perf_counter()
     sig = Signature.from_file(signature)
     # The log's objects (millions on a long log) live until the command ends and hold no cycles:
-    # the cycle collector is kept from walking them while they are read and ever after (freeze).
+    # the cycle collector is kept from walking them while they are read, and, when this process is
+    # `hilp` itself, ever after (freeze; an in-process caller's objects are left as they are).
+    collecting = gc.isenabled()
     gc.disable()
     try:
         transitions = read_log(args.log, sig)
     finally:
-        gc.enable()
-    gc.freeze()
+        if collecting:
+            gc.enable()
+    if getattr(args, "own_process", False):
+        gc.freeze()
     import os
 
     workers = args.workers or os.cpu_count() or 1

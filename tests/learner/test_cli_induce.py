@@ -48,3 +48,32 @@ def test_subgoal_without_successes_is_reported_and_gets_no_rule(tmp_path, cli):
     rc, text, _ = cli("induce", str(log), "--signature", SIG, "-o", str(out), "--quiet")
     assert rc == 0 and "reach_room/1: no positive example: no rule" in text
     assert ":-" not in out.read_text()
+
+
+def test_in_process_induce_leaves_the_callers_collector_as_it_was(tmp_path, cli):
+    """`hilp induce` reads the log with the cycle collector off; called in-process (not as `hilp`
+    itself) it turns it back on only if it was on, and freezes nothing of the caller's."""
+    import gc
+    import subprocess
+    import sys
+
+    frozen = gc.get_freeze_count()
+    for enabled in (True, False):
+        (gc.enable if enabled else gc.disable)()
+        try:
+            rc, _, _ = cli("induce", LOG, "--signature", SIG, "-o", str(tmp_path / f"{enabled}.lp"), "--quiet")
+            assert rc == 0 and gc.isenabled() == enabled
+        finally:
+            gc.enable()
+    assert gc.get_freeze_count() == frozen
+    # as `hilp` itself it freezes what it read
+    code = (
+        "import gc, sys; import hilp.logic.transitions as t; read = t.read_log\n"
+        "def spy(*a, **k):\n    out = read(*a, **k); print('before', gc.get_freeze_count(), file=sys.stderr); return out\n"
+        "t.read_log = spy\nsys.argv = ['hilp'] + sys.argv[1:]\nfrom hilp.cli import main\nrc = main()\n"
+        "print('after', gc.get_freeze_count(), file=sys.stderr); raise SystemExit(rc)"
+    )
+    proc = subprocess.run([sys.executable, "-c", code, "induce", LOG, "--signature", SIG, "-o", str(tmp_path / "own.lp"), "--quiet"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    counts = {line.split()[0]: int(line.split()[1]) for line in proc.stderr.splitlines() if line.split()[:1] in (["before"], ["after"])}
+    assert counts["after"] > counts["before"]
