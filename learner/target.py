@@ -59,11 +59,12 @@ def errors(labels: np.ndarray, weights: np.ndarray, fired: np.ndarray, miss: flo
     return miss * float(weights[(labels == 1) & ~fired].sum()) + float(weights[(labels == 0) & fired].sum())
 
 
-def beyond(labels: np.ndarray, weights: np.ndarray, old: np.ndarray, new: np.ndarray, miss: float) -> bool:
+def beyond(labels: np.ndarray, weights: np.ndarray, old: np.ndarray, new: np.ndarray, miss: float, significance: float = SIGNIFICANCE) -> bool:
     """Whether deriving the examples ``new`` (ids) instead of ``old`` errs less (a missed positive
     costs ``miss``), and the failures among those ``old`` derives and ``new`` does not are too
-    many to be noise: a binomial tail below SIGNIFICANCE at the failure rate of ``new``'s examples
-    (noise turns successes into failures, so it takes failures away in proportion to what it keeps)."""
+    many to be noise: a binomial tail below ``significance`` at the failure rate of ``new``'s
+    examples (noise turns successes into failures, so it takes failures away in proportion to
+    what it keeps)."""
 
     def mask(ids: np.ndarray) -> np.ndarray:
         fired = np.zeros(len(labels), dtype=bool)
@@ -76,23 +77,27 @@ def beyond(labels: np.ndarray, weights: np.ndarray, old: np.ndarray, new: np.nda
     failures = round(float(weights[gone][labels[gone] == 0].sum()))
     derived = float(weights[new].sum())
     rate = float(weights[new][labels[new] == 0].sum()) / derived if derived else 0.0
-    return failures > 0 and binomial_tail(failures, round(float(weights[gone].sum())), rate) < SIGNIFICANCE
+    return failures > 0 and binomial_tail(failures, round(float(weights[gone].sum())), rate) < significance
 
 
-def pick(held: tuple, train: tuple, miss: float, sizes: Sequence[int]) -> int:
+def pick(held: tuple, train: tuple, miss: float, sizes: Sequence[int], searched: int = 1) -> int:
     """The index of the program to keep of several (:meth:`TaskLearner.pick`), from ``held`` and
     ``train``: each (labels, weights, a boolean mask per program of the examples it derives), and
-    ``sizes``, the programs' clause counts.
+    ``sizes``, the programs' clause counts; ``searched``, how many candidate clauses the programs
+    were chosen from.
 
     On the held-out worlds, then on the training worlds among those left, the programs within
     noise of the one with the fewest errors there stay: those that miss no more of its positives
-    and derive more failures by no more than noise makes likely (:func:`beyond`). Of those left,
+    and derive more failures by no more than noise makes likely (:func:`beyond`; on the training
+    worlds at SIGNIFICANCE / ``searched``: the programs' clauses were chosen among that many for
+    the failures they exclude there, so some exclude a few noisy failures by chance — a
+    Bonferroni correction; the held-out worlds took no part in the choice). Of those left,
     the one that misses the fewest training positives (a logged success is certain), then has
     the fewest clauses (a failure or two that a clause more would exclude is noise), then the
     fewest training errors; the latest among equals.
     """
 
-    def equals(data: tuple, among: list[int]) -> list[int]:
+    def equals(data: tuple, among: list[int], significance: float) -> list[int]:
         labels, weights, fired = data
         costs = [errors(labels, weights, fired[i], miss) for i in among]
         best = among[min(range(len(among)), key=lambda k: (round(costs[k], 9), -k))]
@@ -101,11 +106,11 @@ def pick(held: tuple, train: tuple, miss: float, sizes: Sequence[int]) -> int:
         def worse(i: int) -> bool:  # the best is better than i beyond noise
             if float(weights[pos & ~fired[best]].sum()) < float(weights[pos & ~fired[i]].sum()) - 1e-9:
                 return True
-            return beyond(labels, weights, np.flatnonzero(fired[i]), np.flatnonzero(fired[best]), miss)
+            return beyond(labels, weights, np.flatnonzero(fired[i]), np.flatnonzero(fired[best]), miss, significance)
 
         return [i for i in among if i == best or not worse(i)]
 
-    group = equals(train, equals(held, list(range(len(sizes)))))
+    group = equals(train, equals(held, list(range(len(sizes))), SIGNIFICANCE), SIGNIFICANCE / max(searched, 1))
     labels, weights, fired = train
     missed = [float(weights[(labels == 1) & ~fired[i]].sum()) for i in range(len(sizes))]
     return min(group, key=lambda i: (round(missed[i], 9), sizes[i], round(errors(labels, weights, fired[i], miss), 9), -i))
@@ -327,7 +332,7 @@ class TaskLearner:
         held = [self._held_fired([ch.clause for ch in p]) for p in programs]
         train = [self._fired(p) for p in programs]
         h, t = self.held, self.examples
-        return pick((h.labels(), h.weights(), held), (t.labels(), t.weights(), train), self.settings.miss_cost, [len(p) for p in programs])
+        return pick((h.labels(), h.weights(), held), (t.labels(), t.weights(), train), self.settings.miss_cost, [len(p) for p in programs], len(self.pool))
 
     def held_cost(self, clauses: Sequence[Clause]) -> float:
         """Weighted errors of ``clauses`` on the held-out worlds (a miss costs ``miss_cost``)."""

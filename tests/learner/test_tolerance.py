@@ -154,3 +154,19 @@ def test_a_training_difference_within_noise_is_not_worth_more_clauses():
     # beyond noise on the training worlds: 10 failures against 40 at a failure rate of a fifth
     many = (train_labels, np.ones(400), _masks(400, range(240), range(210), range(1, 210)))
     assert pick(held, many, 3.0, [1, 5, 1]) == 1
+
+
+def test_training_differences_are_judged_for_the_candidates_searched():
+    """Alike on the held-out worlds; on the training worlds one clause derives all 90 successes
+    and 32 failures, five special cases 89 successes and 26 failures: 6 failures of the 7
+    examples they leave out, beyond noise at SIGNIFICANCE (the five's failure rate is 0.23) but
+    not once the special cases count as chosen among 300 candidates for the failures they
+    exclude (a random target program at 20 % noise met this: the reference clause and four
+    special cases of it, held out alike)."""
+    held_labels = np.array([1] * 20 + [0] * 80)
+    held = (held_labels, np.ones(100), _masks(100, range(26), range(26)))
+    train_labels = np.array([1] * 90 + [0] * 200)
+    one, five = list(range(90)) + list(range(90, 122)), list(range(89)) + list(range(90, 116))
+    train = (train_labels, np.ones(290), _masks(290, one, five))
+    assert pick(held, train, 3.0, [1, 5]) == 1  # searched 1: the five
+    assert pick(held, train, 3.0, [1, 5], searched=300) == 0
