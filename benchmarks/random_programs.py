@@ -4,7 +4,8 @@ Each case draws a random precondition program (1–3 clauses, each ``go(Y) :- cu
 1–4 more literals over ``p/2``, ``q/2``, ``r/1`` and the event ``e/1``, within ``max_body`` 5 and
 ``max_vars`` 4, predicates used more than once) beside fixed effects (an add rule and a delete rule
 with ``!=``), as tests/learner/test_random_targets.py does for one clause. A log of random worlds
-(4–6 objects, random relations) is run with the drawn program through the simulator, and a share
+(4–6 objects, random relations: tests/learner/synthetic.py's ``random_log``) is run with the drawn
+program through the simulator, and a share
 ``--noise`` of the would-be successes is logged as failures (the robot stays), as
 ``hilp record --noise`` does. Cases whose log has fewer than 5 % or more than 95 % successes are
 drawn again (they say little of the rule).
@@ -34,40 +35,18 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from induce_ablation import VARIANTS, beats  # noqa: E402
+from induce_ablation import VARIANTS, _synthetic, beats  # noqa: E402
 
-SIGNATURE = """\
-subgoal(go, 1).
-property(p, 2).
-property(q, 2).
-property(r, 1).
-property(s, 2).
-event(e, 1).
-event(f, 1).
-type(go, (obj,)).
-type(p, (obj, obj)).
-type(q, (obj, obj)).
-type(r, (obj,)).
-type(s, (obj, col)).
-type(e, (obj,)).
-type(f, (col,)).
-max_body(5).
-max_vars(4).
-"""
-EFFECTS = """\
-e(X) :- go(X).
-f(C) :- go(X), s(X,C).
-del(f(D)) :- go(X), s(X,C), f(D), D != C.
-"""
-PREDICATES = (("p", 2), ("q", 2), ("r", 1), ("e", 1))
+syn = _synthetic()
+
 VARS = "XYZT"
 
 
 def clause(rng: random.Random) -> str:
     """``go(Y) :- cur_act(X,Y), ...``: 1–4 more literals, each sharing a variable with those before."""
-    n_vars, body = 2, ["cur_act(X,Y)"]
-    while len(body) < 1 + rng.randint(1, 4):
-        name, arity = rng.choice(PREDICATES)
+    n_vars, body, size = 2, ["cur_act(X,Y)"], 1 + rng.randint(1, 4)
+    while len(body) < size:
+        name, arity = rng.choice(syn.RANDOM_PREDICATES)
         args: list[str] = []
         for k in range(arity):
             linked = any(a in VARS[:n_vars] for a in args)
@@ -83,57 +62,17 @@ def clause(rng: random.Random) -> str:
     return f"go(Y) :- {', '.join(body)}."
 
 
-def world(rng: random.Random) -> tuple[list, frozenset]:
-    from hilp.logic.terms import atom
-
-    objs = list(range(1, rng.randint(4, 6) + 1))
-    props = {atom("p", a, b) for a in objs for b in objs if rng.random() < 0.35}
-    props |= {atom("q", a, b) for a in objs for b in objs if rng.random() < 0.35}
-    props |= {atom("r", a) for a in objs if rng.random() < 0.5}
-    props |= {atom("s", a, rng.choice(("c1", "c2", "c3"))) for a in objs if rng.random() < 0.5}
-    return objs, frozenset(props)
-
-
-def run_log(rules, sig, n: int, seed: int, noise: float = 0.0) -> list:
-    from hilp.logic.simulate import Simulator
-    from hilp.logic.terms import atom
-    from hilp.logic.transitions import Transition
-
-    sim = Simulator(rules, sig)
-    rng = random.Random(seed)
-    out: list = []
-    episode = 0
-    while len(out) < n:
-        objs, props = world(rng)
-        at = objs[0]
-        events = {atom("e", at)} | {atom("e", o) for o in objs[1:] if rng.random() < 0.3}
-        if rng.random() < 0.5:
-            events.add(atom("f", rng.choice(("c1", "c2", "c3"))))
-        state = frozenset(props | events | {atom("go", at)})
-        for _ in range(10):
-            target = atom("go", rng.choice(objs))
-            prediction = sim.simulate(state, target)
-            ok = prediction.success and not rng.random() < noise
-            after = prediction.next_state if ok else state
-            out.append(Transition(state, target, after, ok, episode=episode, env="random:synthetic"))
-            state = after
-            if len(out) == n:
-                break
-        episode += 1
-    return out
-
-
 def draw(rng: random.Random, sig):
-    """(precondition text, rule file, its noise-free log) of a program with 5–95 % successes."""
+    """(precondition text, rule file) of a drawn program whose log has 5–95 % successes."""
     from hilp.logic.parse import parse_program
     from hilp.logic.rulefile import RuleFile
 
     while True:
         clauses = sorted({clause(rng) for _ in range(rng.choice((1, 1, 2, 2, 3)))})
         text = "\n".join(clauses)
-        program = parse_program(f"#program precondition.\n{text}\n#program effect.\n{EFFECTS}", "<target>")
+        program = parse_program(f"#program precondition.\n{text}\n#program effect.\n{syn.RANDOM_EFFECTS}", "<target>")
         rules = RuleFile(tuple(program.parts["precondition"]), tuple(program.parts["effect"]))
-        probe = run_log(rules, sig, 400, seed=rng.randrange(10**6))
+        probe = syn.random_log(rules, sig, 400, seed=rng.randrange(10**6))
         share = sum(t.success for t in probe) / len(probe)
         if 0.05 <= share <= 0.95:
             return text, rules
@@ -157,16 +96,16 @@ def main(argv: list[str]) -> int:
     ablations = [v for v in variants if v != "trained"]
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "signature.lp"
-        path.write_text(SIGNATURE)
+        path.write_text(syn.RANDOM_SIGNATURE)
         sig = Signature.from_file(path)
     rng = random.Random(args.seed)
     cases = [draw(rng, sig) for _ in range(args.cases)]
     rows = []
     print(f"{'case':>4} {'noise':>5} {'s':>5}  " + "  ".join(f"{v:>13}" for v in variants), flush=True)
     for k, (text, rules) in enumerate(cases):
-        held = run_log(rules, sig, 1000, seed=10_000 + k)
+        held = syn.random_log(rules, sig, 1000, seed=10_000 + k)
         for noise in args.noise:
-            log = run_log(rules, sig, args.transitions, seed=k, noise=noise)
+            log = syn.random_log(rules, sig, args.transitions, seed=k, noise=noise)
             settings = Settings(seed=k, holdout=0.2)
             row = {"case": k, "program": text, "noise": noise}
             start = time.perf_counter()

@@ -186,3 +186,69 @@ def hold_log(n: int, seed: int = 0, noise: float = 0.0, steps: int = 12) -> list
                 break
         episode += 1
     return out
+
+
+# -- random target programs: a signature, fixed effects, random worlds, logs run by the simulator ----
+RANDOM_SIGNATURE = """\
+subgoal(go, 1).
+property(p, 2).
+property(q, 2).
+property(r, 1).
+property(s, 2).
+event(e, 1).
+event(f, 1).
+type(go, (obj,)).
+type(p, (obj, obj)).
+type(q, (obj, obj)).
+type(r, (obj,)).
+type(s, (obj, col)).
+type(e, (obj,)).
+type(f, (col,)).
+max_body(5).
+max_vars(4).
+"""
+# effects beside a drawn precondition: an add rule and a delete rule with `!=`
+RANDOM_EFFECTS = """\
+e(X) :- go(X).
+f(C) :- go(X), s(X,C).
+del(f(D)) :- go(X), s(X,C), f(D), D != C.
+"""
+RANDOM_PREDICATES = (("p", 2), ("q", 2), ("r", 1), ("e", 1))  # what a drawn precondition's body may use
+
+
+def random_world(rng: random.Random) -> tuple[list, frozenset]:
+    objs = list(range(1, rng.randint(4, 6) + 1))
+    props = {atom("p", a, b) for a in objs for b in objs if rng.random() < 0.35}
+    props |= {atom("q", a, b) for a in objs for b in objs if rng.random() < 0.35}
+    props |= {atom("r", a) for a in objs if rng.random() < 0.5}
+    props |= {atom("s", a, rng.choice(("c1", "c2", "c3"))) for a in objs if rng.random() < 0.5}
+    return objs, frozenset(props)
+
+
+def random_log(rules, sig, n: int, seed: int, noise: float = 0.0, steps: int = 10) -> list[Transition]:
+    """Episodes on random worlds (RANDOM_SIGNATURE) run with ``rules`` by the simulator: the
+    dynamics are the rule file's own, so any drawn program is the log's reference."""
+    from hilp.logic.simulate import Simulator
+
+    sim = Simulator(rules, sig)
+    rng = random.Random(seed)
+    out: list[Transition] = []
+    episode = 0
+    while len(out) < n:
+        objs, props = random_world(rng)
+        at = objs[0]
+        events = {atom("e", at)} | {atom("e", o) for o in objs[1:] if rng.random() < 0.3}
+        if rng.random() < 0.5:
+            events.add(atom("f", rng.choice(("c1", "c2", "c3"))))
+        state = frozenset(props | events | {atom("go", at)})
+        for _ in range(steps):
+            target = atom("go", rng.choice(objs))
+            prediction = sim.simulate(state, target)
+            ok = prediction.success and not (noise and rng.random() < noise)
+            after = prediction.next_state if ok else state
+            out.append(Transition(state, target, after, ok, episode=episode, env="random:synthetic"))
+            state = after
+            if len(out) == n:
+                break
+        episode += 1
+    return out
