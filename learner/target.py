@@ -36,6 +36,7 @@ log = logging.getLogger(__name__)
 # option to fail at least OPTION_FAILURES of the time (Settings.failure_floor), so that one failure
 # alone never is the world's (a clause with a thousand successes and no failure yet).
 SIGNIFICANCE = 0.001
+FEW = 3  # TaskLearner._search: failures' worlds of which a sample would hold fewer are searched on
 OPTION_FAILURES = 0.01
 
 
@@ -215,16 +216,26 @@ class TaskLearner:
         pick.update(list(must)[:size])
         return sorted(pick)
 
-    def grow(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None, all_children: int = 0, beam: Optional[int] = None, stats: Optional[dict] = None) -> int:
+    def grow(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None, all_children: int = 0, beam: Optional[int] = None, stats: Optional[dict] = None, also: Optional[np.ndarray] = None) -> int:
         """Search from ``roots`` (focused on ``focus`` positives); returns how many clauses are new."""
-        found, _ = self._search(roots, focus, all_children, beam, stats)
+        found, _ = self._search(roots, focus, all_children, beam, stats, also)
         return self.add([c.clause for c in found])
 
-    def _search(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None, all_children: int = 0, beam: Optional[int] = None, stats: Optional[dict] = None) -> tuple[list, list[int]]:
+    def _search(self, roots: Sequence[Clause], focus: Optional[np.ndarray] = None, all_children: int = 0, beam: Optional[int] = None, stats: Optional[dict] = None, also: Optional[np.ndarray] = None) -> tuple[list, list[int]]:
         """(the candidates a search from ``roots`` finds, each with its examples on the worlds
-        searched; those worlds), nothing added to the pool."""
+        searched; those worlds), nothing added to the pool. The sample of worlds holds those of
+        the ``focus`` positives and of the examples ``also`` (ids: the failures a search past wrong
+        clauses is to exclude) where they are so few that a sample would hold almost none: a wrong
+        clause on a noise-free log may derive a failure or two."""
         self.examples.sync()
-        must = np.asarray(self.examples.world)[focus].tolist() if focus is not None and len(focus) else ()
+        world = np.asarray(self.examples.world, dtype=np.int64)
+        must = world[focus].tolist() if focus is not None and len(focus) else []
+        if also is not None and len(also):
+            extra = np.unique(world[also])
+            # Only where a sample would hold fewer than FEW of them: a noisy log's failures are
+            # many, and a sample of worlds drawn for them would overstate how often clauses fail.
+            if len(extra) * self.settings.sample < FEW * len(self.task):
+                must += extra.tolist()
         settings = self.settings.search if beam is None else replace(self.settings.search, beam=beam)
         where = self.sample(must)
         return search(self.refiner, roots, self.examples, where, settings, focus, refine=self.refine, all_children=all_children, stats=stats), where
@@ -489,6 +500,13 @@ class TaskLearner:
             return False
         return not self.task.target.delete or head_target(c) in set(c.body_atoms())
 
+    def failures_of(self, clauses: Sequence[Clause]) -> np.ndarray:
+        """Ids of the negatives that ``clauses`` derive."""
+        labels = self.examples.labels()
+        ids = [self.coverage[str(c)] for c in clauses]
+        every = np.unique(np.concatenate(ids)) if ids else np.zeros(0, dtype=np.int64)
+        return every[labels[every] == 0]
+
     def unexplained(self) -> tuple[np.ndarray, list[Clause]]:
         """(ids of positives the program misses, the program's clauses that derive negatives)."""
         labels = self.examples.labels()
@@ -513,7 +531,7 @@ class TaskLearner:
             if len(missed):
                 new += self.grow(self.roots, focus=missed)
             if wrong:
-                new += self.grow(wrong, all_children=2) + self.swap(wrong)
+                new += self.grow(wrong, all_children=2, also=self.failures_of(wrong)) + self.swap(wrong)
             new += self.add([g for ch in self.program for g in self.generalisations(ch.clause)])
             if not new:
                 break
@@ -594,7 +612,7 @@ class TaskLearner:
                 self.stopped = f"budget: the limit search_clauses={budget} (raise it with --limit search_clauses=N)"
                 return
             stats: dict = {}
-            found, where = self._search([g for c in wrong for g in self.generalisations(c)], beam=beam, stats=stats)
+            found, where = self._search([g for c in wrong for g in self.generalisations(c)], beam=beam, stats=stats, also=self.failures_of(wrong))
             spent += stats["grounded"]
             beam *= 2
             fresh = [c for c in found if str(c.clause) not in self.pool]

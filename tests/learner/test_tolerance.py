@@ -170,3 +170,30 @@ def test_training_differences_are_judged_for_the_candidates_searched():
     train = (train_labels, np.ones(290), _masks(290, one, five))
     assert pick(held, train, 3.0, [1, 5]) == 1  # searched 1: the five
     assert pick(held, train, 3.0, [1, 5], searched=300) == 0
+
+
+def test_a_search_past_wrong_clauses_samples_the_worlds_of_their_few_failures():
+    """The search grounds a sample of the worlds; a search past wrong clauses must see the
+    failures they derive. On a noise-free log a wrong clause may derive a failure or two, in
+    worlds a sample holds none of (a random target program met this: the literal that excludes
+    its three failures was never tried), so those worlds join the sample; a noisy log's failures
+    are many, and a sample drawn for them would overstate how often clauses fail: the sample
+    stays as it is."""
+    sig = Signature.from_file(syn.DATA / "hold" / "signature.lp")
+    task = next(t for t in build_tasks(syn.hold_log(1000, seed=0), sig) if t.target.part == PRECONDITION)
+    learner = TaskLearner(task, sig, Settings(seed=0, sample=40))
+    wrong = learner.refiner.canonical(rules_from_text("#program precondition.\nopen_box(Y) :- cur_act(X,Y), holds(I), needs_a(Y,I), needs_b(Z,I).", sig).precondition[0])
+    learner.add([wrong])
+    learner.update_coverage()
+    failures = learner.failures_of([wrong])
+    world = np.asarray(learner.examples.world)
+    assert len(failures) and (learner.examples.labels()[failures] == 0).all()
+    assert len(np.unique(world[failures])) * 40 >= 3 * len(task)  # many: a sample holds a few already
+
+    def sampled(also):
+        learner.rng = np.random.default_rng(0)
+        return learner._search(learner.generalisations(wrong), beam=2, also=also)[1]
+
+    few = failures[:2]
+    assert set(world[few].tolist()) <= set(sampled(few)) and not set(world[few].tolist()) <= set(sampled(None))
+    assert sampled(failures) == sampled(None)
