@@ -1,7 +1,7 @@
 """Generality: random target programs within small bounds, recovered from noise-free logs.
 
-Hypothesis draws a precondition of up to five body literals and four variables (predicates may
-be used more than once), beside effects with an add rule and a delete rule with `!=`. Logs come
+Hypothesis draws a precondition of one or two clauses, each of up to five body literals and four
+variables (predicates may be used more than once), beside effects with an add rule and a delete rule with `!=`. Logs come
 from running the drawn program with the simulator on random worlds; the learned rules must be
 equivalent to it on a held-out log of new worlds.
 """
@@ -46,17 +46,27 @@ def preconditions(draw) -> str:
     return f"go(Y) :- {', '.join(body)}."
 
 
-@settings(max_examples=3, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
-@given(preconditions())
-def test_random_target_programs_are_recovered_exactly(tmp_path_factory, precondition):
+def _program(clauses: list[str]) -> RuleFile:
+    program = parse_program("#program precondition.\n" + "\n".join(clauses) + f"\n#program effect.\n{syn.RANDOM_EFFECTS}", "<target>")
+    return RuleFile(tuple(program.parts["precondition"]), tuple(program.parts["effect"]))
+
+
+@settings(max_examples=5, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
+@given(st.lists(preconditions(), min_size=1, max_size=2, unique=True))
+def test_random_target_programs_are_recovered_exactly(tmp_path_factory, clauses):
+    """One or two precondition clauses; each must derive, on the training log, at least 10
+    successes that no other derives (enough coverage to say it is there)."""
     path = tmp_path_factory.mktemp("random") / "signature.lp"
     path.write_text(syn.RANDOM_SIGNATURE)
     sig = Signature.from_file(path)
-    program = parse_program(f"#program precondition.\n{precondition}\n#program effect.\n{syn.RANDOM_EFFECTS}", "<target>")
-    target = RuleFile(tuple(program.parts["precondition"]), tuple(program.parts["effect"]))
+    target = _program(clauses)
     train = syn.random_log(target, sig, 600, seed=1)
     successes = sum(t.success for t in train)
     assume(40 <= successes <= 560)  # enough of both kinds to say what the rule is
+    if len(clauses) > 1:
+        alone = [Simulator(_program([c]), sig) for c in clauses]
+        derives = [{i for i, t in enumerate(train) if sim.simulate(t.state, t.subgoal).success} for sim in alone]
+        assume(all(len(d - set().union(*(e for e in derives if e is not d))) >= 10 for d in derives))
     learned = induce(train, sig, Settings(seed=0)).rules
     report = score(Simulator(learned, sig), syn.random_log(target, sig, 400, seed=2))
-    assert (report.precondition_accuracy, report.next_state_accuracy) == (1.0, 1.0), f"{precondition}\n{render(learned)}"
+    assert (report.precondition_accuracy, report.next_state_accuracy) == (1.0, 1.0), f"{clauses}\n{render(learned)}"
