@@ -16,8 +16,9 @@ added), which makes training cost depend on how varied the data is, not on how l
 :func:`fit` is a pure function from that matrix, labels and costs to slot weights. The trained
 weights choose the program (:func:`program`: each slot's argmax, ⊥ meaning no clause), so training is
 made to end crisp: the softmax temperature is annealed (1 → 0.05), an entropy term ramped in pushes
-each slot to one-hot, a small sparsity term prices each slot that holds a clause, and several seeded
-restarts train side by side; they are ranked by the weighted errors of the programs they say.
+each slot to one-hot, a small sparsity term prices each slot that holds a clause (half of the
+restarts at a description length's price, ``TrainSettings.price``), and several seeded restarts
+train side by side; they are ranked by the weighted errors of the programs they say.
 Each step's gradient is derived by hand (:func:`loss_and_grad`, the same values as autograd's on
 :func:`loss`): a few matrix products over all restarts' slots at once.
 """
@@ -51,6 +52,13 @@ class TrainSettings:
     # Cost of a slot that holds a clause (1 − its ⊥ weight), per slot, relative to the loss: empty
     # slots are preferred where a clause adds nothing.
     sparsity: float = 0.002
+    # The second half of the restarts (restarts // 2) price each slot that holds a clause at this
+    # many times the log of the number of candidates (the nats to name one: a description length),
+    # relative to the examples' summed cost, where that is more than ``sparsity``: they say the
+    # program that spends no clause to exclude a noisy failure or two, the others the one that
+    # does, and the choice between them (TaskLearner.fit) keeps the simpler where the two are
+    # within noise. 0: every restart at ``sparsity``.
+    price: float = 4.0
     patience: int = 30  # early stop when the programs the weights say stay the same this many steps
     settled: float = 0.98  # ... and every slot's largest weight is at least this
     batch: int = 65536  # distinct rows per minibatch (whole batch below this)
@@ -125,10 +133,10 @@ class Adam:
         self.param.addcdiv_(self.m, denom, value=-self.lr / (1 - b1**self.t))
 
 
-def loss(logits: torch.Tensor, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor, tau: float, entropy_weight: float, sparsity: float) -> torch.Tensor:
+def loss(logits: torch.Tensor, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor, tau: float, entropy_weight: float, sparsity: float | torch.Tensor) -> torch.Tensor:
     """The training loss per restart: BCE of the valuation, the entropy term, the sparsity term.
 
-    ``logits``: (restarts, slots, candidates + 1). What :func:`loss_and_grad` computes by hand.
+    ``logits``: (restarts, slots, candidates + 1); ``sparsity``: one, or one per restart. What :func:`loss_and_grad` computes by hand.
     """
     omega = torch.softmax(logits / tau, dim=-1)
     out = bce(valuation(m, omega), y, w)
@@ -136,7 +144,7 @@ def loss(logits: torch.Tensor, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor
 
 
 @torch.no_grad()
-def loss_and_grad(logits: torch.Tensor, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor, tau: float, entropy_weight: float, sparsity: float, *, value: bool = True) -> tuple[torch.Tensor | None, torch.Tensor]:
+def loss_and_grad(logits: torch.Tensor, m: torch.Tensor, y: torch.Tensor, w: torch.Tensor, tau: float, entropy_weight: float, sparsity: float | torch.Tensor, *, value: bool = True) -> tuple[torch.Tensor | None, torch.Tensor]:
     """(:func:`loss` per restart, the gradient of its sum with respect to ``logits``), derived by
     hand: the same values as autograd's (tests/learner/test_weights_and_extraction.py), in a few
     large matrix products instead of a graph of small operations (about 2× faster a step).
@@ -160,7 +168,7 @@ class _Step:
         self.ww = ww
         self.pos, self.neg = -ww * self.y, ww * (1 - self.y)  # ∂BCE/∂p = pos / p + neg / (1 − p)
 
-    def run(self, logits: torch.Tensor, tau: float, entropy_weight: float, sparsity: float, value: bool = True) -> tuple[torch.Tensor | None, torch.Tensor]:
+    def run(self, logits: torch.Tensor, tau: float, entropy_weight: float, sparsity: float | torch.Tensor, value: bool = True) -> tuple[torch.Tensor | None, torch.Tensor]:
         m = self.m
         r, s, c1 = logits.shape
         omega = torch.softmax(logits / tau, dim=-1)
@@ -179,14 +187,15 @@ class _Step:
         log_omega = torch.log(omega.clamp_min(1e-12))
         norm = max(float(np.log(c1)), 1e-9)
         domega -= (entropy_weight / (s * norm)) * (log_omega + (omega > 1e-12))
-        domega[..., -1] -= sparsity
+        sp = sparsity if isinstance(sparsity, float) else sparsity.view(-1, 1)
+        domega[..., -1] -= sp
         grad = omega * (domega - (domega * omega).sum(dim=-1, keepdim=True)) / tau  # through the softmax
         if not value:
             return None, grad
         yy, ww = self.y, self.ww
         total = -(ww * (yy * torch.log(pc) + (1 - yy) * torch.log(1 - pc))).sum(dim=0)
         total += entropy_weight * (-(omega * log_omega).sum(dim=-1)).mean(dim=-1) / norm
-        total += sparsity * (1 - omega[..., -1]).sum(dim=-1)
+        total += (sparsity if isinstance(sparsity, float) else sparsity.view(-1)) * (1 - omega[..., -1]).sum(dim=-1)
         return total, grad
 
 
@@ -212,6 +221,10 @@ def fit(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, slots: int,
     logits = torch.stack(init) * settings.init_scale  # (restarts, slots, c + 1)
     opt = Adam(logits, settings.lr)
     tau, epoch, last, same = settings.temperature, 0, None, 0
+    sparsity = float(settings.sparsity)
+    if settings.price > 0 and r > 1:
+        priced = max(settings.sparsity, settings.price * math.log(c + 1) / max(float(w.sum()), 1e-9))
+        sparsity = torch.tensor([settings.sparsity] * (r - r // 2) + [priced] * (r // 2), dtype=torch.float32)
     batches = [_Step(m, y, w)]  # the whole batch; minibatches are drawn each step above ``settings.batch`` rows
     for epoch in range(1, settings.steps + 1):
         tau = settings.temperature * decay**epoch
@@ -220,7 +233,7 @@ def fit(matrix: np.ndarray, labels: np.ndarray, weights: np.ndarray, slots: int,
             order = torch.randperm(n, generator=gen)
             batches = [_Step(m[rows], y[rows], w[rows]) for rows in (order[i : i + settings.batch] for i in range(0, n, settings.batch))]
         for batch in batches:
-            _, grad = batch.run(logits, tau, settings.entropy * ramp, settings.sparsity, value=False)
+            _, grad = batch.run(logits, tau, settings.entropy * ramp, sparsity, value=False)
             opt.step(grad)
         with torch.no_grad():
             top = torch.softmax(logits / tau, dim=-1).max(dim=-1)

@@ -95,7 +95,7 @@ def pick(held: tuple, train: tuple, miss: float, sizes: Sequence[int], searched:
     Bonferroni correction; the held-out worlds took no part in the choice). Of those left,
     the one that misses the fewest training positives (a logged success is certain), then has
     the fewest clauses (a failure or two that a clause more would exclude is noise), then the
-    fewest training errors; the latest among equals.
+    fewest training errors, then the fewest held-out errors; the latest among equals.
     """
 
     def equals(data: tuple, among: list[int], significance: float) -> list[int]:
@@ -114,7 +114,8 @@ def pick(held: tuple, train: tuple, miss: float, sizes: Sequence[int], searched:
     group = equals(train, equals(held, list(range(len(sizes))), SIGNIFICANCE), SIGNIFICANCE / max(searched, 1))
     labels, weights, fired = train
     missed = [float(weights[(labels == 1) & ~fired[i]].sum()) for i in range(len(sizes))]
-    return min(group, key=lambda i: (round(missed[i], 9), sizes[i], round(errors(labels, weights, fired[i], miss), 9), -i))
+    held_errors = [errors(held[0], held[1], held[2][i], miss) for i in range(len(sizes))]
+    return min(group, key=lambda i: (round(missed[i], 9), sizes[i], round(errors(labels, weights, fired[i], miss), 9), round(held_errors[i], 9), -i))
 
 
 @dataclass(frozen=True)
@@ -273,9 +274,11 @@ class TaskLearner:
         """Train the slot weights on every candidate and read the program from them.
 
         Each restart of the training says one crisp program (:func:`hilp.learner.model.program`);
-        after clauses whose removal costs no error are pruned, the one with the fewest errors on
-        the held-out worlds (then on the training worlds, then the fewest clauses) is the program,
-        its clauses reduced (:meth:`reduce`).
+        after clauses whose removal costs no error are pruned, the one :meth:`pick` picks (as among
+        the rounds' programs: differences within noise settled by the missed positives, then the
+        clauses; the priced restarts of ``TrainSettings.price`` say the simpler programs) is the
+        program, its clauses reduced (:meth:`reduce`). With nothing held out, the one with the
+        fewest training errors (then the fewest clauses).
         """
         self.update_coverage()
         full, clauses = self.matrix()
@@ -292,7 +295,11 @@ class TaskLearner:
             chosen, pruned = extract(rows, y, w, clauses, columns, slot_weights, self.settings.miss_cost)
             key = self.choice_key(chosen, crisp_errors(rows, y, cost, [ch.column for ch in chosen]))
             options.append((key, chosen, pruned))
-        key, chosen, pruned = min(options, key=lambda o: o[0])
+        if self.held is None or len(options) < 2:
+            key, chosen, pruned = min(options, key=lambda o: o[0])
+        else:  # the choice among the rounds' programs (:meth:`pick`), the best-ranked restart last
+            order = list(reversed(options))
+            key, chosen, pruned = order[self.pick([o[1] for o in order])]
         reduced = [self.reduce(ch) for ch in chosen]
         self.program, dropped = self.prune_reduced([r for r, _ in reduced])
         self.pruned, self.reduced = pruned + dropped, sum(n for _, n in reduced)
@@ -306,7 +313,10 @@ class TaskLearner:
         if choose == "trained":
             matrix = rows.astype(np.float32)
             while True:
-                fits = fit(matrix, y, cost, slots, self.settings.seed, self.settings.train)
+                # the priced restarts say programs for the held-out part to choose between: with
+                # nothing held out (the agent's rule model) every restart trains at `sparsity`
+                train = self.settings.train if self.held is not None else replace(self.settings.train, price=0.0)
+                fits = fit(matrix, y, cost, slots, self.settings.seed, train)
                 self.epochs += fits[0].epochs  # the restarts train side by side
                 if len(program(fits[0].weights)) < slots or slots >= min(n, 4 * self.settings.max_slots):
                     return [(program(f.weights), f.weights) for f in fits]

@@ -197,3 +197,18 @@ def test_a_search_past_wrong_clauses_samples_the_worlds_of_their_few_failures():
     few = failures[:2]
     assert set(world[few].tolist()) <= set(sampled(few)) and not set(world[few].tolist()) <= set(sampled(None))
     assert sampled(failures) == sampled(None)
+
+
+def test_among_equals_the_fewest_held_out_errors_then_the_latest():
+    """Two programs alike on the training worlds, of as many clauses, the first deriving one
+    held-out failure fewer (within noise): the first (robot navigation at 10 % noise, seed 2, met
+    this: the reference's yellow clause against `is_yellow(Z), visited_red`, 11 held-out failures
+    against 12); alike on both: the latest."""
+    held_labels = np.array([1] * 50 + [0] * 150)
+    held = (held_labels, np.ones(200), _masks(200, list(range(50)) + list(range(50, 61)), list(range(50)) + list(range(50, 62))))
+    train_labels = np.array([1] * 200 + [0] * 600)
+    same = list(range(200)) + list(range(200, 229))
+    train = (train_labels, np.ones(800), _masks(800, same, same))
+    assert pick(held, train, 3.0, [6, 6]) == 0
+    alike = (held_labels, np.ones(200), _masks(200, range(61), range(61)))
+    assert pick(alike, train, 3.0, [6, 6]) == 1

@@ -29,10 +29,11 @@ def test_compress_keeps_the_weight_of_every_row_and_label(rows):
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.integers(1, 40), st.integers(1, 9), st.integers(1, 4), st.integers(1, 3), st.sampled_from([1.0, 0.3, 0.05]), st.integers(0, 2**31 - 1))
-def test_the_hand_derived_gradient_is_autograds(n, c, slots, restarts, tau, seed):
+@given(st.integers(1, 40), st.integers(1, 9), st.integers(1, 4), st.integers(1, 3), st.sampled_from([1.0, 0.3, 0.05]), st.booleans(), st.integers(0, 2**31 - 1))
+def test_the_hand_derived_gradient_is_autograds(n, c, slots, restarts, tau, per_restart, seed):
     """fit's step (loss_and_grad) gives the loss and gradient that torch's autograd gives for the
-    same loss, also where a slot is one-hot on a clause (a valuation of 1) or every row is alike.
+    same loss, also where a slot is one-hot on a clause (a valuation of 1) or every row is alike,
+    with one sparsity or one per restart (the priced restarts).
     In float64: in float32 a valuation of 0.99999 leaves 1 − q with a relative rounding error near
     1 %, which the two ways of summing the matrix product round differently."""
     g = torch.Generator().manual_seed(seed)
@@ -43,12 +44,13 @@ def test_the_hand_derived_gradient_is_autograds(n, c, slots, restarts, tau, seed
     logits = torch.randn(restarts, slots, c + 1, generator=g).double() * 3
     logits[0, 0, 0] = 60.0
     auto = logits.clone().requires_grad_()
-    want = loss(auto, m, y, w, tau, 0.03, 0.002)
+    sparsity = torch.linspace(0.002, 0.05, restarts, dtype=torch.float64) if per_restart else 0.002
+    want = loss(auto, m, y, w, tau, 0.03, sparsity)
     want.sum().backward()
-    got, grad = loss_and_grad(logits, m, y, w, tau, 0.03, 0.002)
+    got, grad = loss_and_grad(logits, m, y, w, tau, 0.03, sparsity)
     assert torch.allclose(got, want.detach(), atol=1e-9)
     assert torch.allclose(grad, auto.grad, atol=1e-9 + 1e-6 * float(auto.grad.abs().max()))
-    assert torch.equal(loss_and_grad(logits, m, y, w, tau, 0.03, 0.002, value=False)[1], grad)  # fit's step
+    assert torch.equal(loss_and_grad(logits, m, y, w, tau, 0.03, sparsity, value=False)[1], grad)  # fit's step
 
 
 def test_weights_pick_the_two_clauses_that_explain_the_data():
@@ -96,3 +98,25 @@ def test_equal_columns_are_shown_as_their_simplest_clause():
     (j,) = distinct_columns(m, cs)
     assert str(cs[j]) == "g(Y) :- cur_act(X,Y), l(X,Y,C)."
     assert simplicity(cs[2]) < simplicity(cs[0])
+
+
+def test_the_priced_restarts_say_the_general_clause_the_others_its_special_cases():
+    """Column a derives all 20 positives and 2 negatives; b and c split the positives and derive
+    one negative between them. With a clause price (TrainSettings.price) the second half of the
+    restarts pay for each clause held and say a alone; the first half say b and c (one error
+    fewer), as every restart does without a price."""
+    from dataclasses import replace
+
+    from hilp.learner.model import TrainSettings
+
+    m = np.zeros((30, 3), dtype=bool)
+    m[:22, 0] = True  # a: every positive, negatives 20 and 21
+    m[:10, 1] = True
+    m[20, 1] = True  # b: the first half and negative 20
+    m[10:20, 2] = True  # c: the second half
+    y = np.array([1] * 20 + [0] * 10, dtype=np.int8)
+    cost = np.where(y == 1, 3.0, 1.0)
+    priced = {f.restart: program(f.weights) for f in fit(m.astype(np.float32), y, cost, slots=3, seed=0, settings=replace(TrainSettings(), price=16.0))}
+    assert priced == {0: [1, 2], 1: [1, 2], 2: [0], 3: [0]}
+    plain = {f.restart: program(f.weights) for f in fit(m.astype(np.float32), y, cost, slots=3, seed=0, settings=replace(TrainSettings(), price=0.0))}
+    assert all(p == [1, 2] for p in plain.values())
