@@ -1,12 +1,14 @@
 """The torch weights and the crisp program, on small hand-made coverage matrices."""
 
+from dataclasses import replace
+
 import numpy as np
 import torch
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hilp.learner.extract import distinct_columns, extract, simplicity
-from hilp.learner.model import compress, fit, loss, loss_and_grad, program
+from hilp.learner.model import TrainSettings, compress, fit, loss, loss_and_grad, program
 from hilp.logic.parse import parse_program
 
 
@@ -105,10 +107,6 @@ def test_the_priced_restarts_say_the_general_clause_the_others_its_special_cases
     one negative between them. With a clause price (TrainSettings.price) the second half of the
     restarts pay for each clause held and say a alone; the first half say b and c (one error
     fewer), as every restart does without a price."""
-    from dataclasses import replace
-
-    from hilp.learner.model import TrainSettings
-
     m = np.zeros((30, 3), dtype=bool)
     m[:22, 0] = True  # a: every positive, negatives 20 and 21
     m[:10, 1] = True
