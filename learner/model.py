@@ -187,7 +187,7 @@ class _Step:
         log_omega = torch.log(omega.clamp_min(1e-12))
         norm = max(float(np.log(c1)), 1e-9)
         domega -= (entropy_weight / (s * norm)) * (log_omega + (omega > 1e-12))
-        sp = sparsity if isinstance(sparsity, float) else sparsity.view(-1, 1)
+        sp = torch.as_tensor(sparsity, dtype=omega.dtype).reshape(-1, 1)  # one, or one per restart
         domega[..., -1] -= sp
         grad = omega * (domega - (domega * omega).sum(dim=-1, keepdim=True)) / tau  # through the softmax
         if not value:
@@ -195,7 +195,7 @@ class _Step:
         yy, ww = self.y, self.ww
         total = -(ww * (yy * torch.log(pc) + (1 - yy) * torch.log(1 - pc))).sum(dim=0)
         total += entropy_weight * (-(omega * log_omega).sum(dim=-1)).mean(dim=-1) / norm
-        total += (sparsity if isinstance(sparsity, float) else sparsity.view(-1)) * (1 - omega[..., -1]).sum(dim=-1)
+        total += sp.view(-1) * (1 - omega[..., -1]).sum(dim=-1)
         return total, grad
 
 

@@ -180,7 +180,7 @@ class TaskLearner:
         self._held_cover: dict[str, np.ndarray] = {}
         self.pruned = self.reduced = 0
         self.stopped = ""
-        self.tried: list[tuple] = []  # (choice key, program) of every program read so far
+        self.tried: list[tuple] = []  # (program, clauses pruned, body items reduced) of every program read so far
         self.refiner = Refiner(signature, task.target.part)
         self.roots = self.refiner.roots_for(task.target.pred, task.target.delete)
         self.pool: dict[str, Clause] = {}
@@ -290,20 +290,16 @@ class TaskLearner:
             return self.program
         rows, y, w = compress(m, labels, weights)
         cost = w * np.where(y == 1, self.settings.miss_cost, 1.0)
-        options = []
-        for columns, slot_weights in self.read(rows, y, cost, clauses, choose or self.settings.choose):
-            chosen, pruned = extract(rows, y, w, clauses, columns, slot_weights, self.settings.miss_cost)
-            key = self.choice_key(chosen, crisp_errors(rows, y, cost, [ch.column for ch in chosen]))
-            options.append((key, chosen, pruned))
-        if self.held is None or len(options) < 2:
-            key, chosen, pruned = min(options, key=lambda o: o[0])
-        else:  # the choice among the rounds' programs (:meth:`pick`), the best-ranked restart last
-            order = list(reversed(options))
-            key, chosen, pruned = order[self.pick([o[1] for o in order])]
+        options = [extract(rows, y, w, clauses, columns, slot_weights, self.settings.miss_cost) for columns, slot_weights in self.read(rows, y, cost, clauses, choose or self.settings.choose)]
+        if self.held is not None and len(options) > 1:  # the choice among the rounds' programs (:meth:`pick`), the best-ranked restart last
+            order = options[::-1]
+            chosen, pruned = order[self.pick([o[0] for o in order])]
+        else:
+            chosen, pruned = min(options, key=lambda o: self.choice_key(o[0], crisp_errors(rows, y, cost, [ch.column for ch in o[0]])))
         reduced = [self.reduce(ch) for ch in chosen]
         self.program, dropped = self.prune_reduced([r for r, _ in reduced])
         self.pruned, self.reduced = pruned + dropped, sum(n for _, n in reduced)
-        self.tried.append((key, list(self.program), self.pruned, self.reduced))
+        self.tried.append((list(self.program), self.pruned, self.reduced))
         return self.program
 
     def read(self, rows: np.ndarray, y: np.ndarray, cost: np.ndarray, clauses: list[Clause], choose: str) -> list[tuple]:
@@ -335,9 +331,9 @@ class TaskLearner:
         raise ValueError(f"Settings.choose must be trained, bottom, random or greedy, got {choose!r}")
 
     def choice_key(self, chosen: list[Chosen], train_cost: float) -> tuple:
-        """Order of preference between programs: held-out errors, training errors, clauses."""
-        held = self.held_cost([ch.clause for ch in chosen]) if self.held is not None else 0.0
-        return (round(held, 9), round(train_cost, 9), len(chosen), sorted(simplicity(ch.clause) for ch in chosen))
+        """Order of preference between the restarts' programs with nothing held out: training
+        errors, clauses, the simpler clauses."""
+        return (round(train_cost, 9), len(chosen), sorted(simplicity(ch.clause) for ch in chosen))
 
     def pick(self, programs: Sequence[list[Chosen]]) -> int:
         """The index of the program to keep among ``programs`` (the rounds' programs, in order):
@@ -555,7 +551,7 @@ class TaskLearner:
         self.widen(progress)
         self.widen_negatives(progress)
         tried = self.tried[first:]
-        _, program, self.pruned, self.reduced = tried[self.pick([t[1] for t in tried])]
+        program, self.pruned, self.reduced = tried[self.pick([t[0] for t in tried])]
         self.program = list(program)
         return self.program
 
