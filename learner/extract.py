@@ -2,12 +2,14 @@
 
 - Candidates that derive exactly the same examples are one column for the weights; the column is
   shown as its simplest clause (:func:`simplicity`): the shortest body, then the fewest variables
-  that occur in one literal only, then the fewest comparisons and variables, then the text.
+  that occur in one literal only, then the fewest comparisons and variables, then the fewest
+  argument places, then the text.
 - The program is what the trained weights say: each slot's argmax clause unless that is ⊥ (the
   clause that derives nothing), :func:`hilp.learner.model.program`.
 - Clauses whose removal adds no crisp error are dropped, smallest first (those that fire on
   nothing, duplicates, clauses subsumed by another, any whose examples the others cover), and
-  counted. Nothing is added or swapped here.
+  counted. Nothing is added or swapped here (TaskLearner.simplest swaps a clause for a simpler one
+  that derives the same examples, once the program is chosen).
 - Each clause is commented with its weight and its coverage (positives covered / negatives
   wrongly covered, counted in transitions).
 """
@@ -30,7 +32,10 @@ def simplicity(c: Clause) -> tuple:
         counts.update(variables_of(a))
     singletons = sum(1 for n in counts.values() if n == 1)  # variables of one literal only
     comparisons = sum(1 for b in c.body if isinstance(b, Comparison))
-    return (body_length(c), singletons, comparisons, len(counts), str(c))
+    # then the fewest argument places (a shorter text: a flag `f` before `c(X)`), and only
+    # then the text, so that the alphabet decides nothing a clause's size can
+    places = sum(len(a.args) for a in c.body_atoms())
+    return (body_length(c), singletons, comparisons, len(counts), places, str(c))
 
 
 def distinct_columns(matrix: np.ndarray, clauses: list[Clause]) -> list[int]:

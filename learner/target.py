@@ -166,6 +166,7 @@ class TaskResult:
     note: str = ""
     pruned: int = 0  # clauses of the trained program dropped because their removal costs no error
     reduced: int = 0  # body items dropped because they change nothing the clause derives
+    rewritten: int = 0  # clauses swapped for a simpler one that derives the same examples (TaskLearner.simplest)
     search: str = ""  # what ended a widened search (TaskLearner.widen), when one ran
 
 
@@ -178,7 +179,7 @@ class TaskLearner:
         self.examples = Examples(task)
         self.held = Examples(held) if held is not None and len(held) else None  # held-out worlds
         self._held_cover: dict[str, np.ndarray] = {}
-        self.pruned = self.reduced = 0
+        self.pruned = self.reduced = self.rewritten = 0
         self.stopped = ""
         self.tried: list[tuple] = []  # (program, clauses pruned, body items reduced) of every program read so far
         self.refiner = Refiner(signature, task.target.part)
@@ -552,8 +553,50 @@ class TaskLearner:
         self.widen_negatives(progress)
         tried = self.tried[first:]
         program, self.pruned, self.reduced = tried[self.pick([t[0] for t in tried])]
-        self.program = list(program)
+        self.program, self.rewritten = self.simplest(list(program))
         return self.program
+
+    def simplest(self, program: list[Chosen]) -> tuple[list[Chosen], int]:
+        """``program`` with each clause swapped, while one is, for a simpler clause (by
+        :func:`simplicity`, its text aside) one body item away — that item dropped, another
+        added — that derives the same training examples and, where some are held out, adds no
+        held-out error; and how many clauses were swapped so.
+
+        The weights choose a column (the examples derived), shown as the simplest clause of the
+        column among the candidates; search meets only some of the column's clauses (those its
+        beam refines), so a right clause of the same column, one item away (a flag ``f`` for
+        ``c(X)`` where the log has ``f`` true only where ``c(X)`` holds), may be missing. The
+        data cannot tell such clauses apart; the shorter text is what Occam asks.
+        """
+        out, swapped = list(program), 0
+        for k in range(len(out)):
+            while True:
+                c = out[k].clause
+                ids, key = self.coverage_of([c])[0], simplicity(c)[:-1]
+                alternatives: dict[str, Clause] = {}
+                for i in range(len(c.body)):
+                    g = Clause(c.head, c.body[:i] + c.body[i + 1 :])
+                    if not self._keeps_root(g):
+                        continue
+                    for r in self.refine(self.refiner.canonical(g)):
+                        if simplicity(r)[:-1] < key and r.is_safe() and self._keeps_root(r):
+                            alternatives.setdefault(str(r), r)
+                if not alternatives:
+                    break
+                found = list(alternatives.values())
+                same = [r for r, got in zip(found, self.coverage_of(found)) if np.array_equal(got, ids)]
+                if self.held is not None and same:
+                    others = [ch.clause for j, ch in enumerate(out) if j != k]
+                    limit = self.held_cost(others + [c]) + 1e-9
+                    same = [r for r in same if self.held_cost(others + [r]) <= limit]
+                if not same:
+                    break
+                best = min(same, key=simplicity)
+                self.pool.setdefault(str(best), best)
+                self.coverage[str(best)] = ids
+                out[k] = replace(out[k], clause=best)
+                swapped += 1
+        return out, swapped
 
     def widen(self, progress: Optional[Callable[[str], None]] = None) -> None:
         """While the program misses positives of the training log, search again from the roots
@@ -656,5 +699,5 @@ class TaskLearner:
     def result(self) -> TaskResult:
         return TaskResult(
             str(self.task.target), self.task.target.part, len(self.task), len(self.examples), len(self.pool), self.epochs, self.rounds,
-            list(self.program), self.task.positive_weight(), pruned=self.pruned, reduced=self.reduced, search=self.stopped,
+            list(self.program), self.task.positive_weight(), pruned=self.pruned, reduced=self.reduced, rewritten=self.rewritten, search=self.stopped,
         )

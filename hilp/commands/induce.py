@@ -103,6 +103,7 @@ def run(args) -> int:
             print(
                 f"  {t.target}: {len(t.clauses)} clause(s); {t.examples} examples in {t.worlds} distinct worlds, {t.candidates} candidates, "
                 f"{t.epochs} epochs, {t.rounds} refinement round(s); after training {t.pruned} clause(s) pruned, {t.reduced} body item(s) dropped"
+                + (f", {t.rewritten} clause(s) swapped for a simpler one deriving the same" if t.rewritten else "")
             )
             if t.search:
                 print(f"    widened search: {t.search}")

@@ -12,7 +12,7 @@ from __future__ import annotations
 import random
 from pathlib import Path
 
-from hilp.logic.terms import atom
+from hilp.logic.terms import Atom, Clause, Literal, Var, atom
 from hilp.logic.transitions import Transition
 
 DATA = Path(__file__).resolve().parent / "data"
@@ -86,6 +86,18 @@ def room_log(n: int, seed: int = 0, noise: float = 0.0, steps: int = 20) -> list
 # -- robot navigation: coloured circles, reachability, colour-order constraints ---------------------
 NAV_COLOURS = ("red", "yellow", "grey", "black", "green", "blue")
 NEEDS = {"yellow": "red", "black": "grey"}
+
+
+def nav_clause(*body: str) -> Clause:
+    """``achieve_obj(Y) :- cur_act(X,Y), <body>.`` with body atoms over X and Y (``"is_red(X)"``)."""
+    from hilp.logic.asp import parse_atom
+
+    X, Y = Var("X"), Var("Y")
+    atoms = [Atom("cur_act", (X, Y))]
+    for text in body:
+        a = parse_atom(text.replace("X", "x").replace("Y", "y"))
+        atoms.append(Atom(a.pred, tuple({"x": X, "y": Y}.get(str(t), t) for t in a.args)))
+    return Clause(Atom("achieve_obj", (Y,)), tuple(Literal(a) for a in atoms))
 
 
 def nav_log(n: int, seed: int = 0, noise: float = 0.0, steps: int = 10) -> list[Transition]:

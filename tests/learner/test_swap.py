@@ -1,20 +1,13 @@
 """A clause that derives negatives gets its one-item swaps as candidates where they are more precise."""
 
+import sys
+from pathlib import Path
+
 from hilp.learner.examples import build_tasks
 from hilp.learner.target import Settings, TaskLearner
-from hilp.logic.asp import parse_atom
-from hilp.logic.terms import Atom, Clause, Literal, Var
 
-X, Y = Var("X"), Var("Y")
-
-
-def clause(*body: str) -> Clause:
-    """``achieve_obj(Y) :- cur_act(X,Y), <body>.`` with body atoms over X and Y."""
-    atoms = [Atom("cur_act", (X, Y))]
-    for text in body:
-        a = parse_atom(text.replace("X", "x").replace("Y", "y"))
-        atoms.append(Atom(a.pred, tuple({"x": X, "y": Y}.get(str(t), t) for t in a.args)))
-    return Clause(Atom("achieve_obj", (Y,)), tuple(Literal(a) for a in atoms))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from synthetic import nav_clause as clause  # noqa: E402
 
 
 def test_a_clause_at_max_body_reaches_the_right_one_by_a_swap(nav):
