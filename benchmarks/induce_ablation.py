@@ -86,6 +86,7 @@ def main(argv: list[str]) -> int:
     p.add_argument("--repeat", type=int, default=1, metavar="N", help="learn each log N times and print the least seconds (timings on a shared machine; the rules are the same every time)")
     p.add_argument("--same-candidates", action="store_true", help="ablations read the trained learner's final candidates")
     p.add_argument("--price", type=float, default=None, metavar="F", help="TrainSettings.price: the clause price of half of the restarts (default the learner's; 0: none, the ablation of it)")
+    p.add_argument("--tolerance", type=float, default=None, metavar="F", help="Settings.tolerance: the share of a clause's positives in failures a dropped body item may add (default the learner's)")
     p.add_argument("--json", type=Path, default=ROOT / "runs" / "induce_ablation.json")
     args = p.parse_args(argv)
     variants = [v for v in VARIANTS if v in args.variants]
@@ -102,6 +103,8 @@ def main(argv: list[str]) -> int:
                 settings = Settings(seed=seed, holdout=0.2)
                 if args.price is not None:
                     settings = replace(settings, train=replace(settings.train, price=args.price))
+                if args.tolerance is not None:
+                    settings = replace(settings, tolerance=args.tolerance)
                 seconds = float("inf")
                 for _ in range(max(1, args.repeat)):
                     start = time.perf_counter()

@@ -91,6 +91,7 @@ def main(argv: list[str]) -> int:
     p.add_argument("--transitions", type=int, default=1000)
     p.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=VARIANTS)
     p.add_argument("--price", type=float, default=None, metavar="F", help="TrainSettings.price: the clause price of half of the restarts (default the learner's; 0: none, the ablation of it)")
+    p.add_argument("--tolerance", type=float, default=None, metavar="F", help="Settings.tolerance: the share of a clause's positives in failures a dropped body item may add (default the learner's)")
     p.add_argument("--json", type=Path, default=ROOT / "runs" / "random_programs.json")
     args = p.parse_args(argv)
     variants = [v for v in VARIANTS if v in args.variants]
@@ -110,6 +111,8 @@ def main(argv: list[str]) -> int:
             settings = Settings(seed=k, holdout=0.2)
             if args.price is not None:
                 settings = replace(settings, train=replace(settings.train, price=args.price))
+            if args.tolerance is not None:
+                settings = replace(settings, tolerance=args.tolerance)
             row = {"case": k, "program": text, "noise": noise}
             start = time.perf_counter()
             for v in variants:
