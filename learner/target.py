@@ -464,6 +464,20 @@ class TaskLearner:
                 seen.setdefault(str(g), g)
         return [seen[k] for k in sorted(seen)]
 
+    def _same_on_some_worlds(self, c: Clause, ids: np.ndarray, clauses: list[Clause]) -> list[Clause]:
+        """Those of ``clauses`` that derive what ``c`` (deriving ``ids``) derives on a few worlds:
+        up to ``sample`` evenly spaced of the worlds where it derives something and as many of the
+        others (no random draw), so that only those are grounded on every world."""
+        world = np.asarray(self.examples.world, dtype=np.int64)
+        fires = np.zeros(len(self.task), dtype=bool)
+        fires[world[ids]] = True
+        size = self.settings.sample
+        where = []
+        for part in (np.flatnonzero(fires), np.flatnonzero(~fires)):
+            where.extend(part[np.linspace(0, len(part) - 1, num=min(size, len(part)), dtype=np.int64)].tolist() if len(part) else [])
+        got = cover(self.examples, [c] + clauses, sorted(set(where)), self.settings.workers)
+        return [r for r, g in zip(clauses, got[1:]) if np.array_equal(g, got[0])]
+
     def swap(self, wrong: Sequence[Clause]) -> int:
         """Add the clauses one body item away from a clause that derives negatives — one item
         dropped (:meth:`generalisations`), another added (a refinement) — that are more precise
@@ -583,7 +597,7 @@ class TaskLearner:
                             alternatives.setdefault(str(r), r)
                 if not alternatives:
                     break
-                found = list(alternatives.values())
+                found = self._same_on_some_worlds(c, ids, list(alternatives.values()))
                 same = [r for r, got in zip(found, self.coverage_of(found)) if np.array_equal(got, ids)]
                 if self.held is not None and same:
                     others = [ch.clause for j, ch in enumerate(out) if j != k]
