@@ -464,19 +464,23 @@ class TaskLearner:
                 seen.setdefault(str(g), g)
         return [seen[k] for k in sorted(seen)]
 
-    def _same_on_some_worlds(self, c: Clause, ids: np.ndarray, clauses: list[Clause]) -> list[Clause]:
-        """Those of ``clauses`` that derive what ``c`` (deriving ``ids``) derives on a few worlds:
-        up to ``sample`` evenly spaced of the worlds where it derives something and as many of the
-        others (no random draw), so that only those are grounded on every world."""
+    def _same_on_some_worlds(self, groups: dict) -> dict:
+        """For each ``k: (clause, the ids it derives, other clauses)``, those of the other clauses
+        that derive what the clause derives on a few worlds: up to ``sample`` evenly spaced of the
+        worlds where one of the clauses derives something and as many of the others (no random
+        draw), all grounded at once; only those are then grounded on every world."""
         world = np.asarray(self.examples.world, dtype=np.int64)
         fires = np.zeros(len(self.task), dtype=bool)
-        fires[world[ids]] = True
+        for _, ids, _ in groups.values():
+            fires[world[ids]] = True
         size = self.settings.sample
-        where = []
+        where: list[int] = []
         for part in (np.flatnonzero(fires), np.flatnonzero(~fires)):
-            where.extend(part[np.linspace(0, len(part) - 1, num=min(size, len(part)), dtype=np.int64)].tolist() if len(part) else [])
-        got = cover(self.examples, [c] + clauses, sorted(set(where)), self.settings.workers)
-        return [r for r, g in zip(clauses, got[1:]) if np.array_equal(g, got[0])]
+            if len(part):
+                where.extend(part[np.linspace(0, len(part) - 1, num=min(size, len(part)), dtype=np.int64)].tolist())
+        clauses = list({str(c): c for c, _, rs in groups.values() for c in [c, *rs]}.values())
+        got = dict(zip(map(str, clauses), cover(self.examples, clauses, sorted(set(where)), self.settings.workers)))
+        return {k: [r for r in rs if np.array_equal(got[str(r)], got[str(c)])] for k, (c, _, rs) in groups.items()}
 
     def swap(self, wrong: Sequence[Clause]) -> int:
         """Add the clauses one body item away from a clause that derives negatives — one item
@@ -583,34 +587,47 @@ class TaskLearner:
         data cannot tell such clauses apart; the shorter text is what Occam asks.
         """
         out, swapped = list(program), 0
-        for k in range(len(out)):
-            while True:
-                c = out[k].clause
-                ids, key = self.coverage_of([c])[0], simplicity(c)[:-1]
-                alternatives: dict[str, Clause] = {}
-                for i in range(len(c.body)):
-                    g = Clause(c.head, c.body[:i] + c.body[i + 1 :])
-                    if not self._keeps_root(g):
-                        continue
-                    for r in self.refine(self.refiner.canonical(g)):
-                        if simplicity(r)[:-1] < key and r.is_safe() and self._keeps_root(r):
-                            alternatives.setdefault(str(r), r)
-                if not alternatives:
-                    break
-                found = self._same_on_some_worlds(c, ids, list(alternatives.values()))
-                same = [r for r, got in zip(found, self.coverage_of(found)) if np.array_equal(got, ids)]
+        todo = set(range(len(out)))
+        while todo:  # a swapped clause is looked at again; each swap makes it simpler, so this ends
+            derived = {k: self.coverage_of([out[k].clause])[0] for k in todo}
+            alternatives = {k: self._simpler_neighbours(out[k].clause) for k in sorted(todo)}
+            alternatives = {k: a for k, a in alternatives.items() if a}
+            if not alternatives:
+                break
+            kept = self._same_on_some_worlds({k: (out[k].clause, derived[k], a) for k, a in alternatives.items()})
+            found = [r for rs in kept.values() for r in rs]
+            every = dict(zip(map(str, found), self.coverage_of(found)))
+            todo = set()
+            for k, rs in kept.items():
+                c, ids = out[k].clause, derived[k]
+                same = [r for r in rs if np.array_equal(every[str(r)], ids)]
                 if self.held is not None and same:
                     others = [ch.clause for j, ch in enumerate(out) if j != k]
                     limit = self.held_cost(others + [c]) + 1e-9
                     same = [r for r in same if self.held_cost(others + [r]) <= limit]
                 if not same:
-                    break
+                    continue
                 best = min(same, key=simplicity)
                 self.pool.setdefault(str(best), best)
                 self.coverage[str(best)] = ids
                 out[k] = replace(out[k], clause=best)
                 swapped += 1
+                todo.add(k)
         return out, swapped
+
+    def _simpler_neighbours(self, c: Clause) -> list[Clause]:
+        """The clauses one body item away from ``c`` (one dropped, one added) that are simpler by
+        :func:`simplicity`, its text aside, safe and with the root literals."""
+        key = simplicity(c)[:-1]
+        out: dict[str, Clause] = {}
+        for i in range(len(c.body)):
+            g = Clause(c.head, c.body[:i] + c.body[i + 1 :])
+            if not self._keeps_root(g):
+                continue
+            for r in self.refine(self.refiner.canonical(g)):
+                if simplicity(r)[:-1] < key and r.is_safe() and self._keeps_root(r):
+                    out.setdefault(str(r), r)
+        return list(out.values())
 
     def widen(self, progress: Optional[Callable[[str], None]] = None) -> None:
         """While the program misses positives of the training log, search again from the roots
