@@ -66,3 +66,17 @@ def test_held_out_worlds_that_tell_the_two_apart_keep_the_one_they_prefer(nav):
     learner = learner_for(log, nav.sig, nav.generate(1000, seed=1))
     program, swapped = learner.simplest([chosen(learner, red_place.clause)])
     assert swapped == 1 and "visited_red" in str(program[0].clause)
+
+
+def test_hilp_induce_counts_the_swap_and_writes_the_shorter_clause(tmp_path, cli, nav):
+    """End to end on the same log: the summary says the swap, the rule file holds the reference's
+    yellow clause."""
+    from hilp.logic.transitions import write_log
+
+    log, out = tmp_path / "nav.jsonl", tmp_path / "nav.lp"
+    write_log(log, nav.generate(1000, seed=9, noise=0.2))
+    rc, text, _ = cli("induce", str(log), "--signature", str(nav.sig.path), "-o", str(out), "--workers", "1", "--quiet")
+    assert rc == 0
+    assert "1 clause(s) swapped for a simpler one deriving the same" in text
+    assert "achieve_obj(Y) :- cur_act(X,Y), connect(X,Y), is_yellow(Y), visited_red." in out.read_text()
+    assert "is_red(X), is_yellow(Y)" not in out.read_text()
