@@ -192,6 +192,7 @@ class TaskLearner:
         self.rounds = 0
         self.rng = np.random.default_rng(settings.seed)
         self._refined: dict[str, list] = {}
+        self._swapped: set[str] = set()  # clauses whose swaps were weighed (TaskLearner.swap)
         self.searched = 0  # worlds the last search from the roots saw
 
     def refine(self, c: Clause) -> list:
@@ -490,7 +491,14 @@ class TaskLearner:
         Search refines only the most precise clauses of each level, and a clause at ``max_body``
         gets no literal added: ``p(X,Y), a, b`` reached where ``p(X,Y), c(Y), b`` is right leaves
         the right one out of reach from it by refinement, one swap away.
+
+        A clause's swaps are weighed once: a later round's program keeps most of its clauses, and
+        what was not more precise on one search sample is not searched for again.
         """
+        wrong = [c for c in wrong if str(c) not in self._swapped]
+        self._swapped.update(str(c) for c in wrong)
+        if not wrong:
+            return 0
         self.examples.sync()
         where = self.sample()
         seen = set(self.pool)

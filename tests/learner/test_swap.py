@@ -22,3 +22,5 @@ def test_a_clause_at_max_body_reaches_the_right_one_by_a_swap(nav):
     assert learner.swap([wrong]) > 0
     assert str(right) in learner.pool
     assert str(wrong) not in learner.pool  # swaps only: the clause itself is not added
+    before = len(learner.pool)
+    assert learner.swap([wrong]) == 0 and len(learner.pool) == before  # its swaps are weighed once
