@@ -479,7 +479,7 @@ class TaskLearner:
         for part in (np.flatnonzero(fires), np.flatnonzero(~fires)):
             if len(part):
                 where.extend(part[np.linspace(0, len(part) - 1, num=min(size, len(part)), dtype=np.int64)].tolist())
-        clauses = list({str(c): c for c, _, rs in groups.values() for c in [c, *rs]}.values())
+        clauses = list({str(x): x for c, _, rs in groups.values() for x in [c, *rs]}.values())
         got = dict(zip(map(str, clauses), cover(self.examples, clauses, sorted(set(where)), self.settings.workers)))
         return {k: [r for r in rs if np.array_equal(got[str(r)], got[str(c)])] for k, (c, _, rs) in groups.items()}
 
@@ -492,8 +492,9 @@ class TaskLearner:
         gets no literal added: ``p(X,Y), a, b`` reached where ``p(X,Y), c(Y), b`` is right leaves
         the right one out of reach from it by refinement, one swap away.
 
-        A clause's swaps are weighed once: a later round's program keeps most of its clauses, and
-        what was not more precise on one search sample is not searched for again.
+        A clause's swaps are weighed once per :meth:`learn` on new worlds: a later round's program
+        keeps most of its clauses, and what was not more precise on one search sample is not
+        searched for again until the data grows.
         """
         wrong = [c for c in wrong if str(c) not in self._swapped]
         self._swapped.update(str(c) for c in wrong)
@@ -553,6 +554,7 @@ class TaskLearner:
         """
         first = len(self.tried)
         if len(self.task) > self.searched:  # new worlds since the last search from the roots
+            self._swapped.clear()  # on more data a clause's swaps are worth weighing again
             self.grow(self.roots)
             self.searched = len(self.task)
         program = self.fit()
