@@ -3,7 +3,8 @@
 :func:`induce` splits off a seeded held-out share of the log (:func:`split`), builds one task per
 target (:mod:`.examples`), learns each with its :class:`~hilp.learner.target.TaskLearner` (the
 program read from the trained slot weights, chosen among restarts and rounds by held-out errors,
-then only pruned and reduced), writes the rule file, and checks it symbolically with clingo on the
+then only pruned, reduced and each clause written as the simplest that derives the same
+examples), writes the rule file, and checks it symbolically with clingo on the
 training and held-out parts (:mod:`hilp.logic.check`); the reports are part of the result.
 """
 

@@ -5,7 +5,8 @@ candidates by data-driven refinement on a sample of the worlds (:mod:`.candidate
 every candidate on all worlds (:mod:`.coverage`), slot weights by torch (:mod:`.model`), the crisp
 program read from them, pruned and reduced (:mod:`.extract`); then rounds of refinement on what it
 gets wrong, a widened search while positives stay missed, and a search past wrong clauses whose
-failures are more than noise makes. docs/induce.md.
+failures are more than noise makes; the program kept has each clause written as the simplest
+clause one item away that derives the same examples (:meth:`TaskLearner.simplest`). docs/induce.md.
 """
 
 from __future__ import annotations
