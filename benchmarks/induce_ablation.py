@@ -70,6 +70,22 @@ def held_out_accuracy(rules, sig, held) -> tuple[float, bool]:
     return acc, r.precondition_accuracy == 1.0 and r.next_state_accuracy == 1.0
 
 
+def add_learner_options(p: argparse.ArgumentParser) -> None:
+    """``--price`` and ``--tolerance``: the learner's settings an ablation varies (this benchmark's
+    and benchmarks/random_programs.py's)."""
+    p.add_argument("--price", type=float, default=None, metavar="F", help="TrainSettings.price: the clause price of half of the restarts (default the learner's; 0: none, the ablation of it)")
+    p.add_argument("--tolerance", type=float, default=None, metavar="F", help="Settings.tolerance: the share of a clause's positives in failures a dropped body item may add (default the learner's)")
+
+
+def with_learner_options(settings, args):
+    """``settings`` with the ``--price`` / ``--tolerance`` given."""
+    if args.price is not None:
+        settings = replace(settings, train=replace(settings.train, price=args.price))
+    if args.tolerance is not None:
+        settings = replace(settings, tolerance=args.tolerance)
+    return settings
+
+
 def beats(t: dict, a: dict) -> bool:
     return (t["exact"] and not a["exact"]) or t["accuracy"] >= a["accuracy"] + 0.01
 
@@ -85,8 +101,7 @@ def main(argv: list[str]) -> int:
     p.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=VARIANTS, help="which ways to read the program (default all; trained alone gives a noise sweep)")
     p.add_argument("--repeat", type=int, default=1, metavar="N", help="learn each log N times and print the least seconds (timings on a shared machine; the rules are the same every time)")
     p.add_argument("--same-candidates", action="store_true", help="ablations read the trained learner's final candidates")
-    p.add_argument("--price", type=float, default=None, metavar="F", help="TrainSettings.price: the clause price of half of the restarts (default the learner's; 0: none, the ablation of it)")
-    p.add_argument("--tolerance", type=float, default=None, metavar="F", help="Settings.tolerance: the share of a clause's positives in failures a dropped body item may add (default the learner's)")
+    add_learner_options(p)
     p.add_argument("--json", type=Path, default=ROOT / "runs" / "induce_ablation.json")
     args = p.parse_args(argv)
     variants = [v for v in VARIANTS if v in args.variants]
@@ -100,11 +115,7 @@ def main(argv: list[str]) -> int:
         for noise in args.noise:
             for seed in args.seeds:
                 log = gen(args.transitions, seed=seed, noise=noise)
-                settings = Settings(seed=seed, holdout=0.2)
-                if args.price is not None:
-                    settings = replace(settings, train=replace(settings.train, price=args.price))
-                if args.tolerance is not None:
-                    settings = replace(settings, tolerance=args.tolerance)
+                settings = with_learner_options(Settings(seed=seed, holdout=0.2), args)
                 seconds = float("inf")
                 for _ in range(max(1, args.repeat)):
                     start = time.perf_counter()

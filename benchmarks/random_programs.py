@@ -35,7 +35,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from induce_ablation import VARIANTS, _synthetic, beats  # noqa: E402
+from induce_ablation import VARIANTS, _synthetic, add_learner_options, beats, with_learner_options  # noqa: E402
 
 syn = _synthetic()
 
@@ -90,8 +90,7 @@ def main(argv: list[str]) -> int:
     p.add_argument("--noise", nargs="+", type=float, default=[0.0, 0.2])
     p.add_argument("--transitions", type=int, default=1000)
     p.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=VARIANTS)
-    p.add_argument("--price", type=float, default=None, metavar="F", help="TrainSettings.price: the clause price of half of the restarts (default the learner's; 0: none, the ablation of it)")
-    p.add_argument("--tolerance", type=float, default=None, metavar="F", help="Settings.tolerance: the share of a clause's positives in failures a dropped body item may add (default the learner's)")
+    add_learner_options(p)
     p.add_argument("--json", type=Path, default=ROOT / "runs" / "random_programs.json")
     args = p.parse_args(argv)
     variants = [v for v in VARIANTS if v in args.variants]
@@ -108,11 +107,7 @@ def main(argv: list[str]) -> int:
         held = syn.random_log(rules, sig, 1000, seed=10_000 + k)
         for noise in args.noise:
             log = syn.random_log(rules, sig, args.transitions, seed=k, noise=noise)
-            settings = Settings(seed=k, holdout=0.2)
-            if args.price is not None:
-                settings = replace(settings, train=replace(settings.train, price=args.price))
-            if args.tolerance is not None:
-                settings = replace(settings, tolerance=args.tolerance)
+            settings = with_learner_options(Settings(seed=k, holdout=0.2), args)
             row = {"case": k, "program": text, "noise": noise}
             start = time.perf_counter()
             for v in variants:
