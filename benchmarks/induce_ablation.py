@@ -71,19 +71,20 @@ def held_out_accuracy(rules, sig, held) -> tuple[float, bool]:
 
 
 def add_learner_options(p: argparse.ArgumentParser) -> None:
-    """``--price`` and ``--tolerance``: the learner's settings an ablation varies (this benchmark's
-    and benchmarks/random_programs.py's)."""
+    """``--price``, ``--tolerance`` and ``--workers``: the learner's settings an ablation varies or
+    a timing needs (this benchmark's and benchmarks/random_programs.py's)."""
     p.add_argument("--price", type=float, default=None, metavar="F", help="TrainSettings.price: the clause price of half of the restarts (default the learner's; 0: none, the ablation of it)")
     p.add_argument("--tolerance", type=float, default=None, metavar="F", help="Settings.tolerance: the share of a clause's positives in failures a dropped body item may add (default the learner's)")
+    p.add_argument("--workers", type=int, default=1, metavar="N", help="Settings.workers: processes learning (targets side by side, a search's sample in parts); default 1, so two benchmarks share 2 cores; `hilp induce` uses every core")
 
 
 def with_learner_options(settings, args):
-    """``settings`` with the ``--price`` / ``--tolerance`` given."""
+    """``settings`` with the ``--price`` / ``--tolerance`` / ``--workers`` given."""
     if args.price is not None:
         settings = replace(settings, train=replace(settings.train, price=args.price))
     if args.tolerance is not None:
         settings = replace(settings, tolerance=args.tolerance)
-    return settings
+    return replace(settings, workers=args.workers)
 
 
 def beats(t: dict, a: dict) -> bool:

@@ -58,6 +58,7 @@ def search(
     refine: Optional[Callable[[Clause], list]] = None,
     all_children: int = 0,
     stats: Optional[dict] = None,
+    workers: int = 1,
 ) -> list[Candidate]:
     """Candidates reachable from ``roots``, refined where they derive negatives.
 
@@ -86,7 +87,7 @@ def search(
     while frontier:
         level += 1
         safe = [c for c in frontier if c.is_safe()]
-        coverage = cover(examples, safe, where)
+        coverage = cover(examples, safe, where, workers)
         stats["grounded"] += len(safe)
         labels, weights = examples.labels(), examples.weights()
         wanted = np.zeros(len(labels), dtype=bool)

@@ -7,6 +7,7 @@ stable integer ids as they are met; a clause's coverage is the sorted array of t
 
 from __future__ import annotations
 
+import itertools
 from typing import Sequence
 
 import numpy as np
@@ -22,6 +23,7 @@ CHUNK = 2000  # worlds per clingo grounding: bounds clingo's memory on long logs
 # every coverage call then parses and grounds its candidates only, not the worlds' facts again.
 # Larger tasks are grounded chunk by chunk from text, in worker processes where there are several.
 KEEP = CHUNK
+SPLIT = 64  # a subset of at least this many worlds is grounded in parts, one per worker, at once
 
 
 class Examples:
@@ -101,10 +103,15 @@ class Examples:
 
 
 def _keys(result: tuple) -> tuple[list, list[np.ndarray]]:
-    """(head atoms, per clause the sorted world*len(atoms)+head keys) of one ground_heads result."""
+    """(head atoms in text order, per clause its world*len(atoms)+head keys) of one ground_heads
+    result: keys ordered by world, then by the head's text, whatever order clingo met the heads in,
+    so examples are numbered alike however the worlds were split between groundings."""
     atoms, groundings = result
     n_atoms = max(len(atoms), 1)
-    return atoms, [cg.world * n_atoms + cg.head for cg in groundings]
+    order = sorted(range(len(atoms)), key=lambda i: str(atoms[i]))
+    rank = np.empty(len(atoms), dtype=np.int64)
+    rank[order] = np.arange(len(atoms), dtype=np.int64)
+    return [atoms[i] for i in order], [cg.world * n_atoms + rank[cg.head] for cg in groundings]
 
 
 def _chunks(worlds: Sequence[int]) -> list[np.ndarray]:
@@ -115,20 +122,37 @@ def _chunks(worlds: Sequence[int]) -> list[np.ndarray]:
 def cover(examples: Examples, clauses: Sequence[Clause], worlds: Sequence[int], workers: int = 1) -> list[np.ndarray]:
     """Per clause, the sorted ids of the examples it derives in the given worlds of the task.
 
-    A task of at most ``KEEP`` worlds is grounded in its :meth:`Examples.grounder`. Larger ones
-    are grounded in chunks of ``CHUNK``; with ``workers`` > 1 and more than one chunk,
-    that many worker processes (:mod:`hilp.logic.workers`) ground chunks at once while this one
-    numbers the examples of those done, chunk by chunk in order either way, so the ids do not
-    depend on ``workers``.
+    A task of at most ``KEEP`` worlds is grounded in its :meth:`Examples.grounder`; with ``workers``
+    > 1, a subset of at least ``SPLIT`` worlds that it grounds from text (a search's sample) is
+    split in ``workers`` parts, all but the first grounded by worker processes
+    (:mod:`hilp.logic.workers`) while this one grounds the first. Larger tasks are grounded in
+    chunks of ``CHUNK``; with ``workers`` > 1 and more than one chunk, that many worker processes
+    ground chunks at once while this one numbers the examples of those done. Examples new to
+    ``examples`` are numbered in the order of their worlds, then of their heads' text, so the ids
+    do not depend on ``workers``.
     """
     out: list[list[np.ndarray]] = [[] for _ in clauses]
     if not clauses or len(worlds) == 0:
         return [np.zeros(0, dtype=np.int64) for _ in clauses]
     clauses = list(clauses)
-    grounder = examples.grounder()  # a task this small is one chunk: no worker would take it
+    grounder = examples.grounder()
     if grounder is not None:
-        chunks = [np.arange(len(grounder))]
-        results = iter([grounder.heads(clauses, [int(w) for w in worlds])])
+        ws = np.unique(np.asarray(worlds, dtype=np.int64))
+        everything = np.arange(len(grounder))  # the grounder numbers worlds as the task does
+        if workers > 1 and len(ws) >= SPLIT and grounder.from_text(ws):
+            parts = np.array_split(ws, workers)
+            workers_pool = pool(workers)
+            remote = workers_pool.map([(clauses, grounder.text(part)) for part in parts[1:]])  # given now
+            try:
+                first = grounder.heads(clauses, parts[0].tolist())
+            except BaseException:
+                workers_pool.close()  # the jobs given are not read back: the next call starts a new pool
+                raise
+            chunks = [everything] * len(parts)
+            results = itertools.chain([first], remote)
+        else:
+            chunks = [everything]
+            results = iter([grounder.heads(clauses, ws.tolist())])
     else:
         chunks = _chunks(worlds)
         jobs = ((clauses, examples.facts(chunk)) for chunk in chunks)

@@ -12,9 +12,12 @@ from __future__ import annotations
 
 import gc
 import logging
+import multiprocessing
+import os
+import sys
 import time
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Optional, Sequence
 
 import numpy as np
@@ -26,6 +29,7 @@ from hilp.logic.signature import Signature
 from hilp.logic.simulate import Simulator
 from hilp.logic.transitions import Transition
 
+from .coverage import KEEP
 from .examples import Task, build_tasks
 from .extract import commented
 from .target import Settings, TaskLearner, TaskResult
@@ -63,26 +67,116 @@ def learn_tasks(tasks: Sequence[Task], signature: Signature, settings: Settings 
 
     ``variants``: ablations to read from each target's final candidates besides the trained
     program (:attr:`Settings.choose`); their results are in the returned list's ``variants``.
+
+    With ``settings.workers`` > 1, several tasks and none of more than ``coverage.KEEP`` worlds
+    (none whose coverage is grounded by worker processes in chunks), the targets are learned side
+    by side (:func:`_learn_side_by_side`): each target's learner is independent of the others, so
+    the results are those learned one after the other.
     """
+    held = list(held) or [None] * len(tasks)
+    todo = [k for k, task in enumerate(tasks) if task.positive_weight() > 0]
+    side_by_side = settings.workers > 1 and len(todo) > 1 and _can_fork() and all(len(tasks[k]) <= KEEP for k in todo)
+    learned = _learn_side_by_side(tasks, held, todo, signature, settings, progress, variants) if side_by_side else {}
     out = _Results()
     out.variants = {v: [] for v in variants}
-    held = list(held) or [None] * len(tasks)
-    for task, held_task in zip(tasks, held):
-        if task.positive_weight() == 0:
+    for k, task in enumerate(tasks):
+        if k not in todo:
             none = TaskResult(str(task.target), task.target.part, len(task), 0, 0, 0, 0, [], 0.0, "no positive example: no rule")
             out.append(none)
             for v in variants:
                 out.variants[v].append(none)
             continue
-        learner = TaskLearner(task, signature, settings, held=held_task)
-        learner.learn(progress)
-        out.append(learner.result())
-        if progress:
-            progress(f"{task.target}: {len(learner.program)} clauses from {len(learner.pool)} candidates")
+        result, others = learned[k] if k in learned else _learn_one(task, held[k], signature, settings, progress, variants)
+        out.append(result)
         for v in variants:
-            learner.fit(v)
-            out.variants[v].append(learner.result())
+            out.variants[v].append(others[v])
     return out
+
+
+def _learn_one(task: Task, held: Optional[Task], signature: Signature, settings: Settings, progress, variants: Sequence[str]) -> tuple[TaskResult, dict]:
+    """(the target's result, {variant: its result}) of one task's learner."""
+    learner = TaskLearner(task, signature, settings, held=held)
+    learner.learn(progress)
+    result = learner.result()
+    if progress:
+        progress(f"{task.target}: {len(learner.program)} clauses from {len(learner.pool)} candidates")
+    others = {}
+    for v in variants:
+        learner.fit(v)
+        others[v] = learner.result()
+    return result, others
+
+
+# A task's share of the work, to spread the targets over processes: its worlds, a precondition's
+# four times (its search refines many more candidates than an effect target's).
+PRECONDITION_WORK = 4
+
+
+def _can_fork() -> bool:
+    """Forked processes share this one's modules and data at no start-up cost: Linux only (macOS
+    forks unsafely, Windows not at all)."""
+    return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
+
+
+def _learn_side_by_side(tasks: Sequence[Task], held: list, todo: list[int], signature: Signature, settings: Settings, progress, variants: Sequence[str]) -> dict:
+    """{task index: what :func:`_learn_one` gives} for the tasks ``todo``, spread over up to
+    ``settings.workers`` processes: the targets by their work (longest first, each to the least
+    loaded), this process learning the first share, forked children the others (each with one
+    worker, its results sent back pickled). A child that fails fails the call, with its error."""
+    n = min(settings.workers, len(todo))
+    shares: list[list[int]] = [[] for _ in range(n)]
+    load = [0] * n
+    work = {k: len(tasks[k]) * (PRECONDITION_WORK if tasks[k].target.part == PRECONDITION else 1) for k in todo}
+    for k in sorted(todo, key=lambda k: (-work[k], k)):
+        i = min(range(n), key=lambda i: (load[i], i))
+        shares[i].append(k)
+        load[i] += work[k]
+    one = replace(settings, workers=1)
+    ctx = multiprocessing.get_context("fork")
+    children, done = [], False
+    try:
+        for share in shares[1:]:
+            receive, send = ctx.Pipe(duplex=False)
+            child = ctx.Process(target=_child, args=(send, [(k, tasks[k], held[k]) for k in share], signature, one, variants), daemon=True)
+            child.start()
+            send.close()
+            children.append((child, receive))
+        learned = {k: _learn_one(tasks[k], held[k], signature, settings, progress, variants) for k in shares[0]}
+        for child, receive in children:
+            try:
+                kind, value = receive.recv()
+            except EOFError:
+                child.join()
+                raise RuntimeError(f"a learner process stopped (exit code {child.exitcode})") from None
+            if kind == "error":
+                raise RuntimeError(f"a learner process failed: {value}")
+            for k, (result, others) in value:
+                learned[k] = (result, others)
+                if progress:
+                    progress(f"{tasks[k].target}: {len(result.clauses)} clauses from {result.candidates} candidates")
+        done = True
+        return learned
+    finally:
+        for child, receive in children:
+            receive.close()
+            child.join(timeout=10 if done else 0)  # a child that sent its results is exiting
+            if child.is_alive():
+                child.kill()
+                child.join()
+
+
+def _child(send, jobs: list, signature: Signature, settings: Settings, variants: Sequence[str]) -> None:
+    """A forked learner process: learns its tasks and sends their results, then exits at once
+    (no exit handler of the parent's runs here)."""
+    try:
+        try:
+            value = [(k, _learn_one(task, held, signature, settings, None, variants)) for k, task, held in jobs]
+            send.send(("ok", value))
+        except BaseException as err:  # reported to the parent, which raises it
+            send.send(("error", f"{type(err).__name__}: {err}"))
+        send.close()
+    finally:
+        os._exit(0)
 
 
 class _Results(list):

@@ -242,7 +242,7 @@ class TaskLearner:
                 must += extra.tolist()
         settings = self.settings.search if beam is None else replace(self.settings.search, beam=beam)
         where = self.sample(must)
-        return search(self.refiner, roots, self.examples, where, settings, focus, refine=self.refine, all_children=all_children, stats=stats), where
+        return search(self.refiner, roots, self.examples, where, settings, focus, refine=self.refine, all_children=all_children, stats=stats, workers=self.settings.workers), where
 
     def add(self, clauses: Sequence[Clause]) -> int:
         """Add ``clauses`` to the candidates; returns how many are new."""

@@ -159,6 +159,15 @@ class WorldGrounder:
         if self._session is not None and text:
             self._session.add("".join(text))
 
+    def from_text(self, worlds: Sequence[int]) -> bool:
+        """Whether :meth:`heads` grounds these worlds from their facts' text (not the session)."""
+        n = len(self._facts)
+        return len(worlds) < SUBSET_SHARE * n
+
+    def text(self, worlds: Sequence[int]) -> str:
+        """The facts of these worlds, numbered as here (:func:`world_facts`)."""
+        return "".join(self._facts[int(w)] for w in worlds)
+
     def heads(self, clauses: Sequence[Clause], worlds: Sequence[int] | None = None, *, fast: bool = True) -> tuple[list[Atom], list[ClauseGrounding]]:
         """What ``ground_heads(clauses, world_facts(those worlds, numbered as here))`` gives."""
         _positive_bodies(clauses)

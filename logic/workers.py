@@ -60,9 +60,9 @@ class Pool:
 
     def map(self, jobs: Sequence[tuple]) -> Iterator:
         """``ground_heads(*job)`` of each job, yielded in job order as soon as each is ready; at most
-        one job waits in each worker."""
+        one job waits in each worker. The first jobs are given to the workers at once (the caller
+        may work meanwhile), the rest as workers are free."""
         jobs = list(jobs)
-        done: dict[int, object] = {}
         sel = selectors.DefaultSelector()
         busy: dict[int, int] = {}  # worker index -> job index
         todo = iter(range(len(jobs)))
@@ -71,6 +71,15 @@ class Pool:
                 sel.register(proc.stdout, selectors.EVENT_READ, w)
             for w in range(len(self.procs)):
                 self._give(w, todo, jobs, busy)
+        except BaseException:
+            sel.close()
+            self.close()
+            raise
+        return self._collect(jobs, sel, busy, todo)
+
+    def _collect(self, jobs: list, sel, busy: dict, todo) -> Iterator:
+        done: dict[int, object] = {}
+        try:
             following = 0
             while following < len(jobs):
                 while following in done:
