@@ -35,7 +35,7 @@ def add_arguments(p) -> None:
     p.add_argument("--rounds", type=at_least(1), default=None, metavar="N", help="refine-and-retrain rounds per target (default 3)")
     p.add_argument("--holdout", type=between(0.0, 0.9), default=0.2, metavar="F", help="share of the log kept out of training, by episode when it has five or more, to choose between programs and report held-out accuracy (default 0.2; 0: none)")
     p.add_argument("--tolerance", type=between(0.0, 0.5), default=None, metavar="F", help="a precondition clause drops a body item whose only use is to exclude failures weighing at most this share of its positives, and no more of them than the clause's own failure rate makes likely (a logged failure may be noise: docs/induce.md); 0: only items that change nothing (default 0.05)")
-    p.add_argument("--workers", type=at_least(1), default=None, metavar="N", help="processes that ground coverage at once (default: every core)")
+    p.add_argument("--workers", type=at_least(1), default=None, metavar="N", help="processes the learning uses: targets learned side by side, a search's sample grounded in parts, a long log's coverage in chunks; the rules do not depend on it (default: every core)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
