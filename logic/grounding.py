@@ -160,9 +160,10 @@ class WorldGrounder:
             self._session.add("".join(text))
 
     def from_text(self, worlds: Sequence[int]) -> bool:
-        """Whether :meth:`heads` grounds these worlds from their facts' text (not the session)."""
-        n = len(self._facts)
-        return len(worlds) < SUBSET_SHARE * n
+        """Whether :meth:`heads` grounds these worlds from their facts' text, not in the session:
+        clingo grounds a query's body over every world of the session before the selection
+        prunes it, so a small subset is quicker grounded from its own facts."""
+        return len(worlds) < SUBSET_SHARE * len(self._facts)
 
     def text(self, worlds: Sequence[int]) -> str:
         """The facts of these worlds, numbered as here (:func:`world_facts`)."""
@@ -174,10 +175,8 @@ class WorldGrounder:
         n = len(self._facts)
         if worlds is not None and len(worlds) == n and np.array_equal(np.asarray(worlds), np.arange(n)):
             worlds = None  # every world, in order: no selection
-        if worlds is not None and len(worlds) < SUBSET_SHARE * n:
-            # clingo grounds a query's body over every world before the selection prunes it, so
-            # a small subset is quicker grounded from its own facts' text (numbered as here)
-            return ground_heads(clauses, "".join(self._facts[int(w)] for w in worlds), fast=fast)
+        if worlds is not None and self.from_text(worlds):
+            return ground_heads(clauses, self.text(worlds), fast=fast)
         if self._session is None or self._session.queries >= self.renew:
             self._session = asp.Session("".join(self._facts), origin="<candidates>")
         session = self._session
