@@ -17,10 +17,12 @@ separate noise-free log of the same domain (correct predictions over preconditio
 (precondition correct + next state correct) / (transitions + successes)) and *exact* (1.0 on both,
 i.e. equivalent to the reference rules on the held-out data). Then, per domain and noise level, on
 how many seeds the trained weights beat every ablation (exact where the ablation is not, or at least
-0.01 higher held-out accuracy).
+0.01 higher held-out accuracy); and, read over each seed's logs of all domains at once, on how many
+seeds they beat every ablation on some log and lose to it on none.
 
     .venv/bin/python benchmarks/induce_ablation.py                       # everything (minutes)
     .venv/bin/python benchmarks/induce_ablation.py --domains hold --noise 0.2 --seeds 0
+    .venv/bin/python benchmarks/induce_ablation.py --summary runs/induce_ablation.json   # verdicts again
 """
 
 from __future__ import annotations
@@ -91,6 +93,36 @@ def beats(t: dict, a: dict) -> bool:
     return (t["exact"] and not a["exact"]) or t["accuracy"] >= a["accuracy"] + 0.01
 
 
+def summary(rows: list[dict], domains: list[str], noises: list[float], ablations: list[str]) -> None:
+    """Print the Must's verdicts on ``rows`` (this script's JSON rows): per domain, and over each seed's logs of all domains."""
+    print("\ntrained beats every ablation (exact where it is not, or >= 0.01 held-out accuracy), seeds:")
+    verdict = True
+    for name in domains:
+        for noise in noises:
+            group = [r for r in rows if r["domain"] == name and r["noise"] == noise]
+            wins = sum(all(beats(r["trained"], r[a]) for a in ablations) for r in group)
+            per = ", ".join(f"{a} {sum(beats(r['trained'], r[a]) for r in group)}" for a in ablations)
+            ok = wins >= (2 * len(group) + 2) // 3
+            if noise >= 0.2:
+                verdict &= ok
+            print(f"  {name:>9} noise {noise}: {wins}/{len(group)} ({per}){'' if noise < 0.2 else ('  ok' if ok else '  MISSED')}")
+    print(f"must (noise >= 0.2, >= 2 of 3 seeds), per domain: {'met' if verdict else 'not met'}")
+    # The criterion read over each seed's logs of all the domains at once: the trained weights
+    # beat an ablation on a seed when they beat it on some domain's log and it beats them on none.
+    print("over each seed's logs of all domains (trained beats the ablation on one and loses on none), seeds:")
+    overall = True
+    for noise in noises:
+        seeds = sorted({r["seed"] for r in rows if r["noise"] == noise})
+        by_seed = {s: [r for r in rows if r["noise"] == noise and r["seed"] == s] for s in seeds}
+        won = {s: all(any(beats(r["trained"], r[a]) for r in g) and not any(beats(r[a], r["trained"]) for r in g) for a in ablations) for s, g in by_seed.items()}
+        wins = sum(won.values())
+        ok = wins >= (2 * len(seeds) + 2) // 3
+        if noise >= 0.2:
+            overall &= ok
+        print(f"  noise {noise}: {wins}/{len(seeds)}{'' if noise < 0.2 else ('  ok' if ok else '  MISSED')}")
+    print(f"must (noise >= 0.2, >= 2 of 3 seeds), over all domains: {'met' if overall else 'not met'}")
+
+
 def main(argv: list[str]) -> int:
     from hilp.learner.induce import Settings, induce
 
@@ -104,7 +136,13 @@ def main(argv: list[str]) -> int:
     p.add_argument("--same-candidates", action="store_true", help="ablations read the trained learner's final candidates")
     add_learner_options(p)
     p.add_argument("--json", type=Path, default=ROOT / "runs" / "induce_ablation.json")
+    p.add_argument("--summary", type=Path, default=None, metavar="JSON", help="print the verdicts of an earlier run's --json rows and stop")
     args = p.parse_args(argv)
+    if args.summary is not None:
+        rows = json.loads(args.summary.read_text())
+        ablations = [v for v in VARIANTS if v != "trained" and all(v in r for r in rows)]
+        summary(rows, list(dict.fromkeys(r["domain"] for r in rows)), sorted({r["noise"] for r in rows}), ablations)
+        return 0
     variants = [v for v in VARIANTS if v in args.variants]
     ablations = [v for v in variants if v != "trained"]
     known = domains()
@@ -138,18 +176,7 @@ def main(argv: list[str]) -> int:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(rows, indent=1) + "\n")
         return 0
-    print("\ntrained beats every ablation (exact where it is not, or >= 0.01 held-out accuracy), seeds:")
-    verdict = True
-    for name in args.domains:
-        for noise in args.noise:
-            group = [r for r in rows if r["domain"] == name and r["noise"] == noise]
-            wins = sum(all(beats(r["trained"], r[a]) for a in ablations) for r in group)
-            per = ", ".join(f"{a} {sum(beats(r['trained'], r[a]) for r in group)}" for a in ablations)
-            ok = wins >= (2 * len(group) + 2) // 3
-            if noise >= 0.2:
-                verdict &= ok
-            print(f"  {name:>9} noise {noise}: {wins}/{len(group)} ({per}){'' if noise < 0.2 else ('  ok' if ok else '  MISSED')}")
-    print(f"must (noise >= 0.2, >= 2 of 3 seeds): {'met' if verdict else 'not met'}")
+    summary(rows, args.domains, args.noise, ablations)
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(rows, indent=1) + "\n")
     return 0
