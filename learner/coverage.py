@@ -23,7 +23,7 @@ CHUNK = 2000  # worlds per clingo grounding: bounds clingo's memory on long logs
 # every coverage call then parses and grounds its candidates only, not the worlds' facts again.
 # Larger tasks are grounded chunk by chunk from text, in worker processes where there are several.
 KEEP = CHUNK
-SPLIT = 64  # a subset of at least this many worlds is grounded in parts, one per worker, at once
+PART = 32  # worlds at least in each part of a subset grounded in parts at once (one per worker)
 
 
 class Examples:
@@ -123,9 +123,9 @@ def cover(examples: Examples, clauses: Sequence[Clause], worlds: Sequence[int], 
     """Per clause, the sorted ids of the examples it derives in the given worlds of the task.
 
     A task of at most ``KEEP`` worlds is grounded in its :meth:`Examples.grounder`; with ``workers``
-    > 1, a subset of at least ``SPLIT`` worlds that it grounds from text (a search's sample) is
-    split in ``workers`` parts, all but the first grounded by worker processes
-    (:mod:`hilp.logic.workers`) while this one grounds the first. Larger tasks are grounded in
+    > 1, a subset that it grounds from text (a search's sample) of at least two parts of ``PART``
+    worlds is split in up to ``workers`` such parts, all but the first grounded by worker
+    processes (:mod:`hilp.logic.workers`) while this one grounds the first. Larger tasks are grounded in
     chunks of ``CHUNK``; with ``workers`` > 1 and more than one chunk, that many worker processes
     ground chunks at once while this one numbers the examples of those done. Examples new to
     ``examples`` are numbered in the order of their worlds, then of their heads' text, so the ids
@@ -139,8 +139,9 @@ def cover(examples: Examples, clauses: Sequence[Clause], worlds: Sequence[int], 
     if grounder is not None:
         ws = np.unique(np.asarray(worlds, dtype=np.int64))
         everything = np.arange(len(grounder))  # the grounder numbers worlds as the task does
-        if workers > 1 and len(ws) >= SPLIT and grounder.from_text(ws):
-            parts = np.array_split(ws, workers)
+        n_parts = min(workers, len(ws) // PART)
+        if n_parts > 1 and grounder.from_text(ws):
+            parts = np.array_split(ws, n_parts)
             workers_pool = pool(workers)
             remote = workers_pool.map([(clauses, grounder.text(part)) for part in parts[1:]])  # given now
             try:

@@ -28,7 +28,7 @@ def sample(room):
     refiner = Refiner(room.sig, PRECONDITION)
     clauses = [c for c in refiner.refine(refiner.roots()[0]) if c.is_safe()][:12]
     subset = list(range(len(task)))[::2]
-    assert len(task) <= coverage.KEEP and len(subset) >= 2 * coverage.SPLIT
+    assert len(task) <= coverage.KEEP and len(subset) >= 4 * coverage.PART
     assert Examples(task).grounder().from_text(subset)
     return task, clauses, subset
 
@@ -41,6 +41,8 @@ def test_a_sample_grounded_in_parts_by_two_workers_is_numbered_as_in_one_groundi
     assert len(serial) > len(serial.positive_ids())  # new negatives were numbered
     assert [a.tolist() for a in one] == [b.tolist() for b in two]
     assert serial.label == parallel.label and serial.world == parallel.world
+    three = Examples(task)  # three parts: two of them on workers
+    assert [a.tolist() for a in cover(three, clauses, subset, workers=3)] == [a.tolist() for a in one] and three.label == serial.label
 
 
 def test_examples_are_keyed_by_world_then_head_text_whatever_order_clingo_met_the_heads_in():
