@@ -103,9 +103,10 @@ class Examples:
 
 
 def _keys(result: tuple) -> tuple[list, list[np.ndarray]]:
-    """(head atoms in text order, per clause its world*len(atoms)+head keys) of one ground_heads
-    result: keys ordered by world, then by the head's text, whatever order clingo met the heads in,
-    so examples are numbered alike however the worlds were split between groundings."""
+    """(head atoms in text order, per clause its world*len(atoms)+head keys, unsorted) of one
+    ground_heads result, the heads numbered in that order: keys sort by world, then by the head's
+    text, whatever order clingo met the heads in, so examples are numbered alike however the worlds
+    were split between groundings."""
     atoms, groundings = result
     n_atoms = max(len(atoms), 1)
     order = sorted(range(len(atoms)), key=lambda i: str(atoms[i]))
