@@ -99,12 +99,17 @@ def _learn_one(task: Task, held: Optional[Task], signature: Signature, settings:
     learner.learn(progress)
     result = learner.result()
     if progress:
-        progress(f"{task.target}: {len(learner.program)} clauses from {len(learner.pool)} candidates")
+        progress(_learned(result))
     others = {}
     for v in variants:
         learner.fit(v)
         others[v] = learner.result()
     return result, others
+
+
+def _learned(result: TaskResult) -> str:
+    """The progress message of a target learned (``hilp induce`` counts the targets by it)."""
+    return f"{result.target}: {len(result.clauses)} clauses from {result.candidates} candidates"
 
 
 # A task's share of the work, to spread the targets over processes: its worlds, a precondition's
@@ -153,7 +158,7 @@ def _learn_side_by_side(tasks: Sequence[Task], held: list, todo: list[int], sign
             for k, (result, others) in value:
                 learned[k] = (result, others)
                 if progress:
-                    progress(f"{tasks[k].target}: {len(result.clauses)} clauses from {result.candidates} candidates")
+                    progress(_learned(result))
         done = True
         return learned
     finally:
