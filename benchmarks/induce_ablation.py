@@ -93,6 +93,12 @@ def beats(t: dict, a: dict) -> bool:
     return (t["exact"] and not a["exact"]) or t["accuracy"] >= a["accuracy"] + 0.01
 
 
+def _judged(wins: int, of: int, noise: float) -> tuple[bool, str]:
+    """(whether ``wins`` of ``of`` seeds is the Must's two of three, its mark: none below noise 0.2)."""
+    ok = wins >= (2 * of + 2) // 3
+    return ok, "" if noise < 0.2 else ("  ok" if ok else "  MISSED")
+
+
 def summary(rows: list[dict], domains: list[str], noises: list[float], ablations: list[str]) -> None:
     """Print the Must's verdicts on ``rows`` (this script's JSON rows): per domain, and over each seed's logs of all domains."""
     print("\ntrained beats every ablation (exact where it is not, or >= 0.01 held-out accuracy), seeds:")
@@ -102,10 +108,9 @@ def summary(rows: list[dict], domains: list[str], noises: list[float], ablations
             group = [r for r in rows if r["domain"] == name and r["noise"] == noise]
             wins = sum(all(beats(r["trained"], r[a]) for a in ablations) for r in group)
             per = ", ".join(f"{a} {sum(beats(r['trained'], r[a]) for r in group)}" for a in ablations)
-            ok = wins >= (2 * len(group) + 2) // 3
-            if noise >= 0.2:
-                verdict &= ok
-            print(f"  {name:>9} noise {noise}: {wins}/{len(group)} ({per}){'' if noise < 0.2 else ('  ok' if ok else '  MISSED')}")
+            ok, mark = _judged(wins, len(group), noise)
+            verdict &= ok or noise < 0.2
+            print(f"  {name:>9} noise {noise}: {wins}/{len(group)} ({per}){mark}")
     print(f"must (noise >= 0.2, >= 2 of 3 seeds), per domain: {'met' if verdict else 'not met'}")
     # The criterion read over each seed's logs of all the domains at once: the trained weights
     # beat an ablation on a seed when they beat it on some domain's log and it beats them on none.
@@ -114,12 +119,10 @@ def summary(rows: list[dict], domains: list[str], noises: list[float], ablations
     for noise in noises:
         seeds = sorted({r["seed"] for r in rows if r["noise"] == noise})
         by_seed = {s: [r for r in rows if r["noise"] == noise and r["seed"] == s] for s in seeds}
-        won = {s: all(any(beats(r["trained"], r[a]) for r in g) and not any(beats(r[a], r["trained"]) for r in g) for a in ablations) for s, g in by_seed.items()}
-        wins = sum(won.values())
-        ok = wins >= (2 * len(seeds) + 2) // 3
-        if noise >= 0.2:
-            overall &= ok
-        print(f"  noise {noise}: {wins}/{len(seeds)}{'' if noise < 0.2 else ('  ok' if ok else '  MISSED')}")
+        wins = sum(all(any(beats(r["trained"], r[a]) for r in g) and not any(beats(r[a], r["trained"]) for r in g) for a in ablations) for g in by_seed.values())
+        ok, mark = _judged(wins, len(seeds), noise)
+        overall &= ok or noise < 0.2
+        print(f"  noise {noise}: {wins}/{len(seeds)}{mark}")
     print(f"must (noise >= 0.2, >= 2 of 3 seeds), over all domains: {'met' if overall else 'not met'}")
 
 
